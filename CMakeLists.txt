@@ -1,0 +1,89 @@
+cmake_minimum_required(VERSION 3.25)
+project(sdre VERSION 0.1.0 LANGUAGES CXX)
+
+# Release by default: the SDRE loop is numerics, a Debug build is an order of magnitude slower.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+option(SDRE_WERROR "Treat warnings as errors (CI turns this on)" OFF)
+option(SDRE_BUILD_TESTS "Build the Catch2 test suite" ON)
+option(SDRE_BUILD_BENCHMARKS "Build the benchmarks" ON)
+
+add_library(sdre_warnings INTERFACE)
+target_compile_options(sdre_warnings INTERFACE -Wall -Wextra -Wpedantic $<$<BOOL:${SDRE_WERROR}>:-Werror>)
+
+# --- Dependencies: Debian 12 packages only (scripts/install-deps installs them) ---------------
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(LAPACK REQUIRED)
+find_package(SUNDIALS REQUIRED COMPONENTS cvode nvecserial sunmatrixdense sunlinsoldense)
+# NLopt ships two config packages in Debian; pin the C++ one.
+find_package(NLopt REQUIRED CONFIG HINTS /usr/lib/x86_64-linux-gnu/cmake/nlopt_cxx /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/nlopt_cxx)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)   # Ipopt 3.11 has only ipopt.pc
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3.11 REQUIRED)
+find_package(Threads REQUIRED)
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+
+# Debian's matplotlib/numpy import only under the system interpreter, not the one on PATH.
+set(SDRE_SYSTEM_PYTHON /usr/bin/python3 CACHE FILEPATH "Python with Debian's numpy, scipy, matplotlib")
+
+# Version and git revision, recorded in every results file.
+execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                OUTPUT_VARIABLE SDRE_GIT_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT SDRE_GIT_REVISION)
+  set(SDRE_GIT_REVISION unknown)
+endif()
+configure_file(cmake/version.hpp.in ${CMAKE_BINARY_DIR}/generated/sdre/version.hpp @ONLY)
+
+# --- Libraries, one per folder; dependencies run experiments -> analysis -> core -> solvers -----
+function(sdre_folder_library name folder)
+  file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/${folder}/*.cpp)
+  list(FILTER sources EXCLUDE REGEX "/cli/main\\.cpp$")
+  add_library(${name} STATIC ${sources})
+  target_include_directories(${name} PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}>
+                                            $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/generated>)
+  target_link_libraries(${name} PRIVATE sdre_warnings)
+endfunction()
+
+sdre_folder_library(sdre_solvers solvers)
+target_link_libraries(sdre_solvers PUBLIC Eigen3::Eigen
+  PRIVATE ${LAPACK_LIBRARIES} SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense
+          SUNDIALS::sunlinsoldense PkgConfig::IPOPT ${NLOPT_LIBRARIES} Threads::Threads)
+target_include_directories(sdre_solvers PRIVATE ${NLOPT_INCLUDE_DIRS})
+
+sdre_folder_library(sdre_core core)
+target_link_libraries(sdre_core PUBLIC sdre_solvers Eigen3::Eigen)
+
+sdre_folder_library(sdre_analysis analysis)
+target_link_libraries(sdre_analysis PUBLIC sdre_core nlohmann_json::nlohmann_json)
+target_compile_definitions(sdre_analysis PRIVATE SDRE_SYSTEM_PYTHON="${SDRE_SYSTEM_PYTHON}"
+                                                 SDRE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+
+sdre_folder_library(sdre_experiments experiments)
+target_link_libraries(sdre_experiments PUBLIC sdre_analysis yaml-cpp nlohmann_json::nlohmann_json
+                                              CLI11::CLI11 Threads::Threads)
+
+add_library(sdre INTERFACE)
+target_link_libraries(sdre INTERFACE sdre_experiments)
+add_library(sdre::sdre ALIAS sdre)
+
+add_executable(sdre_cli experiments/cli/main.cpp)
+set_target_properties(sdre_cli PROPERTIES OUTPUT_NAME sdre)
+target_link_libraries(sdre_cli PRIVATE sdre_experiments sdre_warnings)
+
+# --- Tests and benchmarks ---------------------------------------------------------------------
+if(SDRE_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(SDRE_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()

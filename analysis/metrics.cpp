@@ -1,0 +1,54 @@
+#include "analysis/metrics.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace sdre {
+
+namespace {
+void check_shapes(const std::vector<double>& t, const Eigen::Ref<const Eigen::MatrixXd>& e) {
+  if (static_cast<Eigen::Index>(t.size()) != e.rows()) {
+    throw std::invalid_argument("metrics: " + std::to_string(t.size()) + " times but " +
+                                std::to_string(e.rows()) + " error rows");
+  }
+}
+
+template <class Weight>
+double weighted_integral(const std::vector<double>& t, const Eigen::Ref<const Eigen::MatrixXd>& e,
+                         Weight weight) {
+  check_shapes(t, e);
+  double total = 0.0;
+  for (std::size_t k = 1; k < t.size(); ++k) {
+    const double a = weight(t[k - 1]) * e.row(static_cast<Eigen::Index>(k - 1)).cwiseAbs().sum();
+    const double b = weight(t[k]) * e.row(static_cast<Eigen::Index>(k)).cwiseAbs().sum();
+    total += 0.5 * (a + b) * (t[k] - t[k - 1]);
+  }
+  return total;
+}
+}  // namespace
+
+double settling_time(const std::vector<double>& t, const Eigen::Ref<const Eigen::MatrixXd>& e,
+                     double band_fraction) {
+  check_shapes(t, e);
+  if (t.empty()) return -1.0;
+  const double band = band_fraction * e.row(0).cwiseAbs().maxCoeff();
+  // Walk backwards to the last sample outside the band; settled from the next one.
+  for (Eigen::Index k = e.rows() - 1; k >= 0; --k) {
+    if (e.row(k).cwiseAbs().maxCoeff() > band) {
+      return k + 1 < e.rows() ? t[static_cast<std::size_t>(k + 1)] : -1.0;
+    }
+  }
+  return t.front();
+}
+
+double integral_absolute_error(const std::vector<double>& t,
+                               const Eigen::Ref<const Eigen::MatrixXd>& e) {
+  return weighted_integral(t, e, [](double) { return 1.0; });
+}
+
+double integral_time_absolute_error(const std::vector<double>& t,
+                                    const Eigen::Ref<const Eigen::MatrixXd>& e) {
+  return weighted_integral(t, e, [](double s) { return s; });
+}
+
+}  // namespace sdre

@@ -1,0 +1,30 @@
+// sdre: SDRE control of tendon-driven arms. `sdre --help` lists the sub-commands.
+#include <CLI/CLI.hpp>
+#include <iostream>
+#include <string>
+
+#include "experiments/cli/commands.hpp"
+#include "sdre/version.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"sdre: state-dependent Riccati equation control of tendon-driven robot arms"};
+  app.set_version_flag("--version",
+                       std::string("sdre ") + sdre::kVersion + " (git " + sdre::kGitRevision + ")");
+  app.require_subcommand(1);
+  sdre::cli::add_model_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "sdre: error: " << e.what() << "\n";
+    return 2;
+  } catch (const sdre::cli::CommandFailure& e) {
+    std::cerr << "sdre: failed: " << e.what() << "\n";
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << "sdre: internal error: " << e.what() << "\n";
+    return 3;
+  }
+  return 0;
+}

@@ -1,0 +1,13 @@
+find_package(Catch2 2.13 REQUIRED)
+include(Catch)
+
+# One binary for the suite: every tests/**/*_test.cpp, mirroring the source folders.
+file(GLOB_RECURSE test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+add_executable(sdre_tests ${test_sources})
+target_link_libraries(sdre_tests PRIVATE sdre_experiments Catch2::Catch2WithMain sdre_warnings)
+target_compile_definitions(sdre_tests PRIVATE
+  SDRE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  SDRE_SYSTEM_PYTHON="${SDRE_SYSTEM_PYTHON}"
+  SDRE_CLI_PATH="$<TARGET_FILE:sdre_cli>")
+add_dependencies(sdre_tests sdre_cli)
+catch_discover_tests(sdre_tests WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
