@@ -1,0 +1,20 @@
+#pragma once
+// Reading an arm description (data/arms/*.yaml): the arm's parameters and its operating point.
+// The format is documented in data/arms/README.md; every error names the file, line and key.
+#include <string>
+
+#include "core/arm_model.hpp"
+#include "core/operating_point.hpp"
+
+namespace sdre {
+
+struct ArmFile {
+  std::string path;
+  std::string name;
+  ArmParameters parameters;
+  OperatingPointSpec operating_point;
+};
+
+ArmFile load_arm_file(const std::string& path);
+
+}  // namespace sdre

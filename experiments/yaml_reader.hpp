@@ -1,0 +1,60 @@
+#pragma once
+// Strict reading of YAML input files: every value is read through a YamlValue that knows its
+// file, its key path and its line, so that every error says where and what was expected, and
+// every mapping declares its keys, so that a typo is an error instead of a silently unused key.
+#include <yaml-cpp/yaml.h>
+
+#include <Eigen/Core>
+#include <initializer_list>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace sdre {
+
+class YamlValue {
+ public:
+  YamlValue(YAML::Node node, std::string file, std::string path);
+
+  // "file:line:column (key 'a.b[2].c')" for messages.
+  std::string where() const;
+  [[noreturn]] void fail(const std::string& expected) const;
+
+  bool is_map() const { return node_.IsMap(); }
+  bool is_sequence() const { return node_.IsSequence(); }
+  bool is_scalar() const { return node_.IsScalar(); }
+
+  // Mapping access; `allow_only` rejects keys outside the list (naming the allowed ones).
+  void allow_only(std::initializer_list<const char*> keys) const;
+  bool has(const std::string& key) const;
+  YamlValue required(const std::string& key) const;
+  std::optional<YamlValue> optional(const std::string& key) const;
+
+  // Sequence access.
+  std::size_t size() const;
+  YamlValue operator[](std::size_t index) const;
+
+  double as_double() const;    // a finite number
+  double as_positive() const;  // a finite number > 0
+  std::string as_string() const;
+  bool as_bool() const;
+  std::vector<double> as_vector() const;  // a sequence of finite numbers
+  // A sequence of equal-length rows of finite numbers (row-major).
+  Eigen::MatrixXd as_matrix() const;
+  // A scalar s (→ s·ones(size)) or a list of `size` numbers.
+  Eigen::VectorXd as_vector_or_scalar(Eigen::Index size) const;
+
+  const std::string& file() const { return file_; }
+  const std::string& path() const { return path_; }
+
+ private:
+  YAML::Node node_;
+  std::string file_;
+  std::string path_;
+};
+
+// Parses a file; a missing file or a syntax error throws std::invalid_argument with the location.
+YamlValue load_yaml_file(const std::string& file);
+YamlValue parse_yaml_string(const std::string& text, const std::string& name);
+
+}  // namespace sdre
