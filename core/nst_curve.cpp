@@ -1,5 +1,6 @@
 #include "core/nst_curve.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -75,6 +76,36 @@ NstCurve::NstCurve(NstCurveSettings settings) : settings_(std::move(settings)) {
     }
     previous = f;
   }
+  find_kinks();
+}
+
+void NstCurve::find_kinks() {
+  // Where max(0, p) switches between 0 and p: sign changes of p on (0, fit_max], located on a
+  // grid and refined by bisection; plus 0 itself when the tension rises from l = 0 at once.
+  const double hi = settings_.fit_max;
+  constexpr int kGrid = 20000;
+  if (polynomial(hi * 1e-9) > 0.0 || polynomial_slope(0.0) > 0.0) kinks_.push_back(0.0);
+  double previous_l = 0.0;
+  double previous = polynomial(hi * 1e-9);
+  for (int i = 1; i <= kGrid; ++i) {
+    const double l = hi * i / kGrid;
+    const double p = polynomial(l);
+    if ((previous <= 0.0) != (p <= 0.0)) {
+      double a = previous_l, b = l;
+      for (int k = 0; k < 200 && b - a > 1e-15 * hi; ++k) {
+        const double mid = 0.5 * (a + b);
+        ((polynomial(mid) <= 0.0) == (previous <= 0.0) ? a : b) = mid;
+      }
+      kinks_.push_back(0.5 * (a + b));
+    }
+    previous_l = l;
+    previous = p;
+  }
+  if (settings_.policy == OutOfRangePolicy::kEndSlope) {
+    if (settings_.fit_min > 0.0) kinks_.push_back(settings_.fit_min);
+    kinks_.push_back(settings_.fit_max);
+  }
+  std::sort(kinks_.begin(), kinks_.end());
 }
 
 double NstCurve::polynomial(double l) const {

@@ -62,14 +62,21 @@ class NstCurve {
   // where the slope is increasing). Throws std::invalid_argument if there is none.
   double elongation_for_stiffness(double stiffness) const;
 
+  // Elongations where the tension is not smooth (sorted): where it leaves zero (0, or the end of
+  // the clipped dip) and, under the end-slope policy, the ends of the fitted range. An integrator
+  // restarts at these (root finding on l_i − kink) instead of stepping across them.
+  const std::vector<double>& kinks() const { return kinks_; }
+
   const NstCurveSettings& settings() const { return settings_; }
   double polynomial(double elongation) const;
   double polynomial_slope(double elongation) const;
 
  private:
   double polynomial_curvature(double elongation) const;
+  void find_kinks();
   TensionSample evaluate_polynomial(double elongation, TendonRegime regime) const;
   NstCurveSettings settings_;
+  std::vector<double> kinks_;
 };
 
 // Counts of tendon evaluations per regime, for the reports of a run.

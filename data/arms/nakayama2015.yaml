@@ -27,7 +27,7 @@ nst:
   # as ascending coefficients c0..c6.
   coefficients: [0, -5.63e2, 1.27e6, -4.38e8, 8.03e10, -6.6e12, 2.12e14]
   # The fitted range is not printed. Chosen from the curve's shape: the fit dips below zero on
-  # (0, 0.25 mm) (an artefact, clipped to 0), then rises convexly; past 12 mm the l⁶ term takes
+  # (0, 0.53 mm) (an artefact, clipped to 0), then rises convexly; past 12 mm the l⁶ term takes
   # over and the tension explodes (75 N at 12 mm, 267 N at 15 mm, 29 kN at 28 mm), far beyond the
   # few-to-tens of newtons a small NST works at. 12 mm covers both operating points in use here
   # (4.15 mm for 5 N, 10.7 mm for the printed matrices) with margin. See data/arms/README.md.

@@ -104,3 +104,25 @@ TEST_CASE("NST curve: invalid curves are rejected", "[nst][errors]") {
                       Catch::Contains("expected 'end-slope' or 'polynomial'"));
   }
 }
+
+TEST_CASE("NST curve: kinks are where the tension is not smooth", "[nst]") {
+  const NstCurve curve(paper_curve());
+  const auto& kinks = curve.kinks();
+  REQUIRE(kinks.size() == 2);  // the end of the dip and the end of the fit
+  CHECK(curve.polynomial(kinks[0]) == Approx(0.0).margin(1e-12));
+  CHECK(kinks[0] == Approx(5.317e-4).epsilon(1e-3));
+  CHECK(kinks[1] == 0.012);
+  // At the end of the dip the slope jumps from 0 to about 462 N/m; at the end of the fit the
+  // end-slope continuation keeps the slope and drops the curvature.
+  const double h = 1e-8;
+  const double k0 = kinks[0];
+  CHECK((curve.tension(k0 + h) - curve.tension(k0)) / h == Approx(461.8).epsilon(1e-3));
+  CHECK(curve.tension(k0 - h) == 0.0);
+  CHECK(curve.stiffness(0.012 + h) == Approx(curve.stiffness(0.012 - h)).epsilon(1e-5));
+  CHECK(curve.curvature(0.012 - h) > 1e6);
+  CHECK(curve.curvature(0.012 + h) == 0.0);
+  const NstCurve raw(paper_curve(OutOfRangePolicy::kPolynomial));
+  CHECK(raw.kinks().size() == 1);
+  const NstCurve no_dip({{0.0, 100.0, 1e5}, 0.0, 0.01, OutOfRangePolicy::kPolynomial});
+  CHECK(no_dip.kinks() == std::vector<double>{0.0});
+}
