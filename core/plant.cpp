@@ -1,0 +1,73 @@
+#include "core/plant.hpp"
+
+#include <stdexcept>
+#include <utility>
+
+namespace sdre {
+
+void Plant::jacobian(const Eigen::Ref<const Eigen::VectorXd>&,
+                     const Eigen::Ref<const Eigen::VectorXd>&, Eigen::Ref<Eigen::MatrixXd>) const {
+  throw std::logic_error("plant '" + name() + "' has no closed-form Jacobian");
+}
+
+void Plant::switching(const Eigen::Ref<const Eigen::VectorXd>&,
+                      const Eigen::Ref<const Eigen::VectorXd>&, Eigen::Ref<Eigen::VectorXd>) const {
+}
+
+NonlinearArmPlant::NonlinearArmPlant(ArmModel arm, OperatingPoint op, bool with_coriolis)
+    : arm_(std::move(arm)), op_(std::move(op)), with_coriolis_(with_coriolis) {}
+
+void NonlinearArmPlant::rhs(const Eigen::Ref<const Eigen::VectorXd>& x,
+                            const Eigen::Ref<const Eigen::VectorXd>& u,
+                            Eigen::Ref<Eigen::VectorXd> xdot) const {
+  const int n = arm_.joints();
+  xdot.head(n) = x.tail(n);
+  xdot.tail(n) =
+      arm_.joint_acceleration(op_.q + x.head(n), x.tail(n), op_.theta + u, with_coriolis_);
+}
+
+int NonlinearArmPlant::switching_count() const {
+  return arm_.tendons() * static_cast<int>(arm_.nst().kinks().size());
+}
+
+void NonlinearArmPlant::switching(const Eigen::Ref<const Eigen::VectorXd>& x,
+                                  const Eigen::Ref<const Eigen::VectorXd>& u,
+                                  Eigen::Ref<Eigen::VectorXd> g) const {
+  const auto& p = arm_.parameters();
+  const std::vector<double>& kinks = arm_.nst().kinks();
+  const int n = arm_.joints();
+  int index = 0;
+  for (int i = 0; i < arm_.tendons(); ++i) {
+    const double l = op_.elongation[i] + p.tendon_jacobian.row(i).dot(x.head(n)) +
+                     p.motor_pulley_radii[i] * u[i];
+    for (double kink : kinks) g[index++] = l - kink;
+  }
+}
+
+BilinearPlant::BilinearPlant(BilinearModel model, bool linear)
+    : model_(std::move(model)), linear_(linear) {}
+
+void BilinearPlant::rhs(const Eigen::Ref<const Eigen::VectorXd>& x,
+                        const Eigen::Ref<const Eigen::VectorXd>& u,
+                        Eigen::Ref<Eigen::VectorXd> xdot) const {
+  xdot.noalias() = model_.a() * x;
+  xdot.noalias() += model_.e() * u;
+  if (linear_) return;
+  const auto& f = model_.f();
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    const double xi = x[static_cast<Eigen::Index>(i)];
+    if (xi != 0.0) xdot.noalias() += xi * (f[i] * u);
+  }
+}
+
+void BilinearPlant::jacobian(const Eigen::Ref<const Eigen::VectorXd>&,
+                             const Eigen::Ref<const Eigen::VectorXd>& u,
+                             Eigen::Ref<Eigen::MatrixXd> j) const {
+  j = model_.a();
+  if (linear_) return;
+  const auto& f = model_.f();
+  for (std::size_t i = 0; i < f.size(); ++i)
+    j.col(static_cast<Eigen::Index>(i)).noalias() += f[i] * u;
+}
+
+}  // namespace sdre

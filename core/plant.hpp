@@ -1,0 +1,83 @@
+#pragma once
+// Plants: the systems a controller acts on, as ODE right-hand sides x' = f(x, u) with the input
+// held over a sample (zero-order hold). Coordinates are those of the bilinear model: x = [Δq; Δq']
+// about the operating point, u = Δθ, so the same controller drives any of them and the plant is
+// an experiment's choice:
+//   nonlinear — the arm itself, eq. (22), with the NST curve, slack and its range policy;
+//   bilinear  — the model of eq. (37);
+//   linear    — A x + E u (eq. 37 without F).
+#include <Eigen/Core>
+#include <string>
+
+#include "core/arm_model.hpp"
+#include "core/bilinear_model.hpp"
+#include "core/operating_point.hpp"
+
+namespace sdre {
+
+class Plant {
+ public:
+  virtual ~Plant() = default;
+  virtual std::string name() const = 0;
+  virtual int state_size() const = 0;
+  virtual int input_size() const = 0;
+  virtual void rhs(const Eigen::Ref<const Eigen::VectorXd>& x,
+                   const Eigen::Ref<const Eigen::VectorXd>& u,
+                   Eigen::Ref<Eigen::VectorXd> xdot) const = 0;
+  // ∂f/∂x, where the plant has it in closed form (else integrators difference the rhs).
+  virtual bool has_jacobian() const { return false; }
+  virtual void jacobian(const Eigen::Ref<const Eigen::VectorXd>& x,
+                        const Eigen::Ref<const Eigen::VectorXd>& u,
+                        Eigen::Ref<Eigen::MatrixXd> j) const;
+  // Functions whose zero crossings are the surfaces where f is not smooth (tendon kinks).
+  virtual int switching_count() const { return 0; }
+  virtual void switching(const Eigen::Ref<const Eigen::VectorXd>& x,
+                         const Eigen::Ref<const Eigen::VectorXd>& u,
+                         Eigen::Ref<Eigen::VectorXd> g) const;
+};
+
+class NonlinearArmPlant final : public Plant {
+ public:
+  NonlinearArmPlant(ArmModel arm, OperatingPoint op, bool with_coriolis = true);
+  std::string name() const override { return "nonlinear"; }
+  int state_size() const override { return 2 * arm_.joints(); }
+  int input_size() const override { return arm_.tendons(); }
+  void rhs(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& u,
+           Eigen::Ref<Eigen::VectorXd> xdot) const override;
+  // g_{i,k} = l_i − kink_k for every tendon i and every kink of the NST curve.
+  int switching_count() const override;
+  void switching(const Eigen::Ref<const Eigen::VectorXd>& x,
+                 const Eigen::Ref<const Eigen::VectorXd>& u,
+                 Eigen::Ref<Eigen::VectorXd> g) const override;
+
+  const ArmModel& arm() const { return arm_; }
+  const OperatingPoint& operating_point() const { return op_; }
+  bool with_coriolis() const { return with_coriolis_; }
+
+ private:
+  ArmModel arm_;
+  OperatingPoint op_;
+  bool with_coriolis_;
+};
+
+class BilinearPlant final : public Plant {
+ public:
+  // `linear = true` drops F: x' = A x + E u.
+  BilinearPlant(BilinearModel model, bool linear = false);
+  std::string name() const override { return linear_ ? "linear" : "bilinear"; }
+  int state_size() const override { return model_.state_size(); }
+  int input_size() const override { return model_.input_size(); }
+  void rhs(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& u,
+           Eigen::Ref<Eigen::VectorXd> xdot) const override;
+  bool has_jacobian() const override { return true; }
+  // ∂/∂x of A x + B(x) u: A + [F_1 u, …, F_n u].
+  void jacobian(const Eigen::Ref<const Eigen::VectorXd>& x,
+                const Eigen::Ref<const Eigen::VectorXd>& u,
+                Eigen::Ref<Eigen::MatrixXd> j) const override;
+
+ private:
+  BilinearModel model_;
+  bool linear_;
+};
+
+}  // namespace sdre

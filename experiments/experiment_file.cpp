@@ -1,0 +1,238 @@
+#include "experiments/experiment_file.hpp"
+
+#include <Eigen/Dense>
+#include <filesystem>
+#include <numbers>
+#include <set>
+#include <stdexcept>
+
+#include "experiments/json_io.hpp"
+#include "experiments/yaml_reader.hpp"
+
+namespace sdre {
+
+std::string to_string(PlantModel model) {
+  switch (model) {
+    case PlantModel::kNonlinear:
+      return "nonlinear";
+    case PlantModel::kBilinear:
+      return "bilinear";
+    case PlantModel::kLinear:
+      return "linear";
+  }
+  return "unknown";
+}
+
+std::string to_string(ControllerKind kind) {
+  return kind == ControllerKind::kSdre ? "sdre" : "lqr";
+}
+
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+// An angle vector given in degrees as `<key>_deg` or in radians as `<key>`, at most one of them.
+std::optional<Eigen::VectorXd> angles(const YamlValue& map, const std::string& key,
+                                      Eigen::Index n) {
+  const bool deg = map.has(key + "_deg");
+  const bool rad = map.has(key);
+  if (deg && rad) {
+    throw std::invalid_argument(map.where() + ": give only one of '" + key + "' and '" + key +
+                                "_deg'");
+  }
+  if (!deg && !rad) return std::nullopt;
+  const YamlValue value = map.required(deg ? key + "_deg" : key);
+  const std::vector<double> v = value.as_vector();
+  if (static_cast<Eigen::Index>(v.size()) != n) {
+    value.fail("a list of " + std::to_string(n) + " numbers (one per joint)");
+  }
+  Eigen::VectorXd out = Eigen::Map<const Eigen::VectorXd>(v.data(), n);
+  if (deg) out *= kDeg;
+  return out;
+}
+
+// A weight: a scalar s (s·I), a list (diagonal) or a full matrix; then checked symmetric and
+// positive (semi)definite.
+Eigen::MatrixXd weight(const YamlValue& value, Eigen::Index size, bool definite) {
+  Eigen::MatrixXd w;
+  if (value.is_scalar()) {
+    w = value.as_double() * Eigen::MatrixXd::Identity(size, size);
+  } else if (value.is_sequence() && value.size() > 0 && value[0].is_sequence()) {
+    w = value.as_matrix();
+    if (w.rows() != size || w.cols() != size) {
+      value.fail("a " + std::to_string(size) + "×" + std::to_string(size) + " matrix");
+    }
+  } else {
+    w = value.as_vector_or_scalar(size).asDiagonal();
+  }
+  if ((w - w.transpose()).cwiseAbs().maxCoeff() > 1e-12 * w.cwiseAbs().maxCoeff()) {
+    value.fail("a symmetric matrix");
+  }
+  const Eigen::VectorXd eig = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(w).eigenvalues();
+  if (definite ? !(eig.minCoeff() > 0.0) : eig.minCoeff() < -1e-12 * eig.cwiseAbs().maxCoeff()) {
+    value.fail(definite ? "a symmetric positive definite weight (R > 0)"
+                        : "a symmetric positive semidefinite weight (Q ≥ 0)");
+  }
+  return w;
+}
+
+template <class Enum>
+Enum choice(const YamlValue& value, std::initializer_list<std::pair<const char*, Enum>> options) {
+  const std::string name = value.as_string();
+  std::string list;
+  for (const auto& [spelling, e] : options) {
+    if (name == spelling) return e;
+    list += (list.empty() ? "'" : ", '") + std::string(spelling) + "'";
+  }
+  value.fail("one of " + list);
+}
+
+nlohmann::json weight_json(const Eigen::MatrixXd& w) {
+  if (w.isDiagonal(0.0)) return vector_to_json(w.diagonal());
+  return matrix_to_json(w);
+}
+
+}  // namespace
+
+ExperimentConfig load_experiment_file(const std::string& path) {
+  const YamlValue root = load_yaml_file(path);
+  root.allow_only({"arm", "scenario", "plant", "controllers"});
+  ExperimentConfig config;
+  config.path = path;
+
+  const YamlValue arm_value = root.required("arm");
+  const std::filesystem::path arm_path =
+      std::filesystem::path(path).parent_path() / arm_value.as_string();
+  config.arm_path = arm_path.lexically_normal().string();
+  try {
+    config.arm = load_arm_file(config.arm_path);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(arm_value.where() + ": in the arm file: " + e.what());
+  }
+  const auto n = static_cast<Eigen::Index>(config.arm.parameters.links.size());
+  const Eigen::Index m = config.arm.parameters.tendon_jacobian.rows();
+
+  ScenarioConfig& s = config.scenario;
+  const YamlValue scenario = root.required("scenario");
+  scenario.allow_only({"q_target", "q_target_deg", "q_initial", "q_initial_deg", "qdot_initial",
+                       "qdot_initial_deg_s", "duration", "sample_time", "settling_band"});
+  s.q_target = angles(scenario, "q_target", n).value_or(config.arm.operating_point.q);
+  config.arm.operating_point.q = s.q_target;  // the model is built around the target
+  const auto q_initial = angles(scenario, "q_initial", n);
+  if (!q_initial) {
+    throw std::invalid_argument(scenario.where() +
+                                ": missing required key 'q_initial_deg' (or 'q_initial')");
+  }
+  s.q_initial = *q_initial;
+  s.qdot_initial = Eigen::VectorXd::Zero(n);
+  if (scenario.has("qdot_initial") && scenario.has("qdot_initial_deg_s")) {
+    throw std::invalid_argument(scenario.where() +
+                                ": give only one of 'qdot_initial' and 'qdot_initial_deg_s'");
+  }
+  if (const auto v = scenario.optional("qdot_initial")) s.qdot_initial = v->as_vector_or_scalar(n);
+  if (const auto v = scenario.optional("qdot_initial_deg_s")) {
+    s.qdot_initial = v->as_vector_or_scalar(n) * kDeg;
+  }
+  s.duration = scenario.required("duration").as_positive();
+  if (const auto v = scenario.optional("sample_time")) s.sample_time = v->as_positive();
+  if (s.sample_time > s.duration) {
+    scenario.required("sample_time").fail("a sample time no longer than the duration");
+  }
+  if (s.duration / s.sample_time > 1e8) scenario.required("duration").fail("at most 1e8 samples");
+  if (const auto v = scenario.optional("settling_band")) {
+    s.settling_band = v->as_positive();
+    if (s.settling_band >= 1.0) v->fail("a fraction in (0, 1), e.g. 0.02");
+  }
+
+  PlantConfig& p = config.plant;
+  if (const auto plant = root.optional("plant")) {
+    plant->allow_only({"model", "coriolis", "rtol", "atol", "method", "max_steps", "switching"});
+    if (const auto v = plant->optional("model")) {
+      p.model = choice<PlantModel>(*v, {{"nonlinear", PlantModel::kNonlinear},
+                                        {"bilinear", PlantModel::kBilinear},
+                                        {"linear", PlantModel::kLinear}});
+    }
+    if (const auto v = plant->optional("coriolis")) p.coriolis = v->as_bool();
+    if (const auto v = plant->optional("switching")) p.switching = v->as_bool();
+    if (const auto v = plant->optional("rtol")) {
+      p.integrator.rtol = v->as_positive();
+      if (p.integrator.rtol >= 1.0) v->fail("a relative tolerance in (0, 1)");
+    }
+    if (const auto v = plant->optional("atol")) p.integrator.atol = v->as_positive();
+    if (const auto v = plant->optional("method")) {
+      p.integrator.method =
+          choice<OdeMethod>(*v, {{"bdf", OdeMethod::kBdf}, {"adams", OdeMethod::kAdams}});
+    }
+    if (const auto v = plant->optional("max_steps")) {
+      p.integrator.max_steps = static_cast<std::int64_t>(v->as_positive());
+    }
+  }
+
+  const YamlValue controllers = root.required("controllers");
+  if (controllers.size() == 0) controllers.fail("a non-empty list of controllers");
+  std::set<std::string> names;
+  for (std::size_t i = 0; i < controllers.size(); ++i) {
+    const YamlValue c = controllers[i];
+    c.allow_only({"name", "kind", "backend", "Q", "R", "on_failure", "warm_start"});
+    ControllerConfig cc;
+    const YamlValue name = c.required("name");
+    cc.name = name.as_string();
+    if (cc.name.empty() || cc.name.find_first_of("/\\ \t") != std::string::npos ||
+        cc.name[0] == '.') {
+      name.fail("a name usable as a directory (no spaces or slashes)");
+    }
+    if (!names.insert(cc.name).second) name.fail("a name not used by another controller");
+    cc.kind = choice<ControllerKind>(
+        c.required("kind"), {{"sdre", ControllerKind::kSdre}, {"lqr", ControllerKind::kLqr}});
+    if (const auto v = c.optional("backend")) cc.backend = v->as_string();
+    cc.Q = weight(c.required("Q"), 2 * n, false);
+    cc.R = weight(c.required("R"), m, true);
+    if (const auto v = c.optional("on_failure")) {
+      cc.on_failure =
+          choice<FailurePolicyName>(*v, {{"hold-last-gain", FailurePolicyName::kHoldLastGain},
+                                         {"lqr-gain", FailurePolicyName::kLqrGain}});
+    }
+    if (const auto v = c.optional("warm_start")) cc.warm_start = v->as_bool();
+    config.controllers.push_back(std::move(cc));
+  }
+
+  // The configuration as it will run, every default filled in.
+  nlohmann::json controllers_json = nlohmann::json::array();
+  for (const auto& c : config.controllers) {
+    controllers_json.push_back(
+        {{"name", c.name},
+         {"kind", to_string(c.kind)},
+         {"backend", c.backend},
+         {"Q", weight_json(c.Q)},
+         {"R", weight_json(c.R)},
+         {"on_failure",
+          c.on_failure == FailurePolicyName::kHoldLastGain ? "hold-last-gain" : "lqr-gain"},
+         {"warm_start", c.warm_start}});
+  }
+  const auto& nst = config.arm.parameters.nst;
+  config.resolved = {
+      {"file", path},
+      {"arm", config.arm_path},
+      {"arm_name", config.arm.name},
+      {"scenario",
+       {{"q_target_deg", vector_to_json(s.q_target / kDeg)},
+        {"q_initial_deg", vector_to_json(s.q_initial / kDeg)},
+        {"qdot_initial_deg_s", vector_to_json(s.qdot_initial / kDeg)},
+        {"duration", s.duration},
+        {"sample_time", s.sample_time},
+        {"settling_band", s.settling_band}}},
+      {"plant",
+       {{"model", to_string(p.model)},
+        {"coriolis", p.coriolis},
+        {"switching", p.switching},
+        {"method", to_string(p.integrator.method)},
+        {"rtol", p.integrator.rtol},
+        {"atol", p.integrator.atol},
+        {"max_steps", p.integrator.max_steps}}},
+      {"nst",
+       {{"fitted_range", {nst.fit_min, nst.fit_max}}, {"out_of_range", to_string(nst.policy)}}},
+      {"controllers", controllers_json}};
+  return config;
+}
+
+}  // namespace sdre

@@ -1,0 +1,70 @@
+#pragma once
+// An experiment (experiments/*/*.yaml): which arm, which scenario, which plant, which controllers.
+//
+//   arm: ../../data/arms/nakayama2015-printed.yaml     # relative to the experiment file
+//   scenario: {q_target_deg: [-45, 90], q_initial_deg: [-45, 0], duration: 1.0, sample_time: 0.001}
+//   plant: {model: nonlinear, coriolis: true, rtol: 1e-8, atol: 1e-10}
+//   controllers:
+//     - {name: SDRE, kind: sdre, backend: newton-kleinman, Q: 0.001, R: 10}
+//     - {name: LQR,  kind: lqr,  backend: schur,           Q: 0.001, R: 10}
+//
+// Every key is checked (an unknown key is an error with its line); see README.md for all keys.
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "experiments/arm_file.hpp"
+#include "solvers/ode_integrator.hpp"
+
+namespace sdre {
+
+enum class PlantModel { kNonlinear, kBilinear, kLinear };
+std::string to_string(PlantModel model);
+
+enum class ControllerKind { kSdre, kLqr };
+std::string to_string(ControllerKind kind);
+
+// What an SDRE controller does at a state where the Riccati solve fails.
+enum class FailurePolicyName { kHoldLastGain, kLqrGain };
+
+struct ScenarioConfig {
+  Eigen::VectorXd q_target;      // q_o [rad]; default the arm file's operating point
+  Eigen::VectorXd q_initial;     // q(0) [rad]
+  Eigen::VectorXd qdot_initial;  // q'(0) [rad/s]; default 0
+  double duration = 1.0;         // [s]
+  double sample_time = 1e-3;     // [s], the zero-order-hold period
+  double settling_band = 0.02;   // fraction of the largest initial joint error
+};
+
+struct PlantConfig {
+  PlantModel model = PlantModel::kNonlinear;
+  bool coriolis = true;                // nonlinear plant: keep h(q, q') (the paper drops it)
+  OdeIntegratorSettings integrator{};  // rtol, atol, method, max_steps
+  bool switching = true;               // nonlinear plant: restart at tendon kinks (root finding)
+};
+
+struct ControllerConfig {
+  std::string name;
+  ControllerKind kind = ControllerKind::kSdre;
+  std::string backend = "newton-kleinman";
+  Eigen::MatrixXd Q;
+  Eigen::MatrixXd R;
+  FailurePolicyName on_failure = FailurePolicyName::kHoldLastGain;
+  bool warm_start = true;  // SDRE: warm-start each solve from the previous sample's X
+};
+
+struct ExperimentConfig {
+  std::string path;      // the experiment file
+  std::string arm_path;  // resolved
+  ArmFile arm;
+  ScenarioConfig scenario;
+  PlantConfig plant;
+  std::vector<ControllerConfig> controllers;
+  nlohmann::json resolved;  // the configuration as run, for the results files
+};
+
+ExperimentConfig load_experiment_file(const std::string& path);
+
+}  // namespace sdre

@@ -1,0 +1,82 @@
+#include "experiments/experiment_file.hpp"
+
+#include <catch2/catch.hpp>
+#include <fstream>
+#include <sstream>
+
+#include "tests/support/temp_files.hpp"
+#include "tests/support/test_arms.hpp"
+
+namespace {
+
+std::string paper_experiment() {
+  std::ifstream in(sdre::test::source_path("experiments/nakayama2015/paper.yaml"));
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// The paper's experiment with one substring replaced, written next to a copy-free arm path.
+std::string load_error(const std::string& from, const std::string& to) {
+  std::string text = paper_experiment();
+  const auto at = text.find(from);
+  REQUIRE(at != std::string::npos);
+  text.replace(at, from.size(), to);
+  // Keep the arm path valid from the temporary directory.
+  const std::string arm = "../../data/arms/nakayama2015-printed.yaml";
+  const auto arm_at = text.find(arm);
+  if (arm_at != std::string::npos) {
+    text.replace(arm_at, arm.size(),
+                 sdre::test::source_path("data/arms/nakayama2015-printed.yaml"));
+  }
+  const sdre::test::TempDir dir;
+  try {
+    sdre::load_experiment_file(dir.write("experiment.yaml", text));
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+}  // namespace
+
+TEST_CASE("experiment file: the paper's experiment", "[experiment-file]") {
+  const auto config =
+      sdre::load_experiment_file(sdre::test::source_path("experiments/nakayama2015/paper.yaml"));
+  CHECK(config.arm.name == "nakayama2015-printed");
+  CHECK(config.scenario.q_initial[1] == 0.0);
+  CHECK(config.scenario.q_target[1] == Approx(M_PI / 2));
+  CHECK(config.scenario.sample_time == 1e-3);
+  CHECK(config.plant.model == sdre::PlantModel::kNonlinear);
+  REQUIRE(config.controllers.size() == 2);
+  CHECK(config.controllers[0].kind == sdre::ControllerKind::kSdre);
+  CHECK(config.controllers[0].Q.isApprox(0.001 * Eigen::MatrixXd::Identity(4, 4)));
+  CHECK(config.controllers[1].R.isApprox(10 * Eigen::MatrixXd::Identity(6, 6)));
+  CHECK(config.resolved["controllers"][1]["backend"] == "schur");
+  CHECK(config.resolved["scenario"]["q_initial_deg"][0].get<double>() == Approx(-45));
+}
+
+TEST_CASE("experiment file: bad input names the key and the line", "[experiment-file][errors]") {
+  CHECK_THAT(load_error("duration: 1.0", "duraton: 1.0"),
+             Catch::Contains("experiment.yaml:6:") && Catch::Contains("key 'scenario.duraton'"));
+  CHECK_THAT(load_error("duration: 1.0", "duration: -1"),
+             Catch::Contains("scenario.duration") && Catch::Contains("positive"));
+  CHECK_THAT(load_error("sample_time: 0.001", "sample_time: 0"), Catch::Contains("positive"));
+  CHECK_THAT(load_error("sample_time: 0.001", "sample_time: 2"),
+             Catch::Contains("no longer than the duration"));
+  CHECK_THAT(
+      load_error("model: nonlinear", "model: quadratic"),
+      Catch::Contains("plant.model") && Catch::Contains("'nonlinear', 'bilinear', 'linear'"));
+  CHECK_THAT(load_error("kind: lqr", "kind: pid"), Catch::Contains("controllers[1].kind"));
+  CHECK_THAT(load_error("Q: 0.001, R: 10}\n  - {name: LQR", "Q: 0.001, R: -1}\n  - {name: LQR"),
+             Catch::Contains("controllers[0].R") && Catch::Contains("positive definite"));
+  CHECK_THAT(load_error("Q: 0.001, R: 10}\n  - {name: LQR", "Q: [1, 2, 3], R: 10}\n  - {name: LQR"),
+             Catch::Contains("controllers[0].Q") && Catch::Contains("4 numbers"));
+  CHECK_THAT(load_error("name: LQR", "name: SDRE"),
+             Catch::Contains("not used by another controller"));
+  CHECK_THAT(load_error("q_initial_deg: [-45, 0]", "q_initial_deg: [-45]"),
+             Catch::Contains("scenario.q_initial_deg") && Catch::Contains("2 numbers"));
+  CHECK_THAT(load_error("arm: ../../data/arms/nakayama2015-printed.yaml", "arm: missing.yaml"),
+             Catch::Contains("key 'arm'") && Catch::Contains("no such file"));
+  CHECK_THAT(load_error("controllers:", "controlers:"), Catch::Contains("one of the keys"));
+}
