@@ -1,0 +1,261 @@
+#include "solvers/care_engines.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "solvers/detail/lapack.hpp"
+
+namespace sdre::detail {
+namespace {
+
+double norm1(const Eigen::Ref<const Eigen::MatrixXd>& m) {
+  double best = 0.0;
+  for (Eigen::Index j = 0; j < m.cols(); ++j) best = std::max(best, m.col(j).cwiseAbs().sum());
+  return best;
+}
+
+}  // namespace
+
+void SchurCare::resize(int n) {
+  if (n == n_) return;
+  n_ = n;
+  a_.resize(n, n);
+  g_.resize(n, n);
+  q_.resize(n, n);
+  h_.resize(2 * n, 2 * n);
+  m_.resize(2 * n, 2 * n);
+  rhs_.resize(n, n);
+  d_.resize(n);
+  sca_.resize(2 * n);
+  schur_.resize(2 * n);
+  lu_.resize(n);
+}
+
+RiccatiStatus SchurCare::solve(const PreparedCare& care, const RiccatiSettings& settings,
+                               Eigen::MatrixXd& x, double& rcond, std::string& detail) {
+  const int n = care.n;
+  resize(n);
+  a_ = care.problem->A;
+  g_ = *care.G;
+  q_ = care.problem->Q;
+  // Norm scaling (SB02MD SCAL = 'G'): X = s X~ solves A^T X~ + X~ A - X~ (s G) X~ + Q / s = 0.
+  // s = sqrt(||Q|| / ||G||) rounded to a power of 2 gives both the norm sqrt(||Q|| ||G||), exactly.
+  double s = 1.0;
+  if (settings.norm_scaling && care.norm_q > 0.0 && care.norm_g > 0.0) {
+    s = std::exp2(std::round(0.5 * std::log2(care.norm_q / care.norm_g)));
+    g_ *= s;
+    q_ /= s;
+  }
+  // Symplectic balancing (SciPy solve_continuous_are, after Benner): balance |H| without its
+  // diagonal, then impose the structure diag(D1, D1^{-1}) with D1 = 2^round((log2 d2 - log2 d1)/2).
+  // With x = D1^{-1} z: A~ = D1 A D1^{-1}, G~ = D1 G D1, Q~ = D1^{-1} Q D1^{-1}, X = D1 X~ D1.
+  d_.setOnes();
+  if (settings.balancing) {
+    const int n2 = 2 * n;
+    m_.topLeftCorner(n, n) = a_.cwiseAbs();
+    m_.topRightCorner(n, n) = g_.cwiseAbs();
+    m_.bottomLeftCorner(n, n) = q_.cwiseAbs();
+    m_.bottomRightCorner(n, n) = a_.transpose().cwiseAbs();
+    m_.diagonal().setZero();
+    int ilo = 0, ihi = 0, info = 0;
+    dgebal_("S", &n2, m_.data(), &n2, &ilo, &ihi, sca_.data(), &info, 1);
+    if (info == 0) {
+      for (int i = 0; i < n; ++i) {
+        const double e = std::round(0.5 * (std::log2(sca_(n + i)) - std::log2(sca_(i))));
+        d_(i) = std::exp2(e);
+      }
+      for (int j = 0; j < n; ++j) {
+        for (int i = 0; i < n; ++i) {
+          a_(i, j) *= d_(i) / d_(j);
+          g_(i, j) *= d_(i) * d_(j);
+          q_(i, j) /= d_(i) * d_(j);
+        }
+      }
+    }
+  }
+  h_.topLeftCorner(n, n) = a_;
+  h_.topRightCorner(n, n) = -g_;
+  h_.bottomLeftCorner(n, n) = -q_;
+  h_.bottomRightCorner(n, n) = -a_.transpose();
+  if (!schur_.compute(h_, true)) {
+    detail = "the QR iteration on the Hamiltonian did not converge";
+    return RiccatiStatus::kNoConvergence;
+  }
+  const double norm_h = norm1(h_);
+  const double axis = settings.imaginary_axis_tolerance * norm_h;
+  for (int i = 0; i < 2 * n; ++i) {
+    if (std::abs(schur_.eigenvalues_real()(i)) <= axis) {
+      std::ostringstream msg;
+      msg << "Hamiltonian eigenvalue " << schur_.eigenvalues_real()(i)
+          << (schur_.eigenvalues_imag()(i) < 0 ? "" : "+") << schur_.eigenvalues_imag()(i)
+          << "i (scaled) is within " << settings.imaginary_axis_tolerance
+          << " ||H||_1 of the imaginary axis";
+      detail = msg.str();
+      return RiccatiStatus::kHamiltonianImaginaryAxis;
+    }
+  }
+  const int stable = schur_.reorder_stable_first();
+  if (stable < 0) {
+    detail = "the Schur form of the Hamiltonian could not be reordered (eigenvalues too close)";
+    return RiccatiStatus::kNoConvergence;
+  }
+  if (stable != n) {
+    detail = "the Hamiltonian has " + std::to_string(stable) + " stable eigenvalues, " +
+             std::to_string(n) + " needed";
+    return RiccatiStatus::kHamiltonianImaginaryAxis;
+  }
+  // X~ U11 = U21  <=>  U11^T X~^T = U21^T.
+  const Eigen::MatrixXd& u = schur_.u();
+  lu_.lu() = u.topLeftCorner(n, n).transpose();
+  const bool regular = lu_.factorize_in_place();
+  rcond = regular ? lu_.rcond() : 0.0;
+  if (!regular || !(rcond >= settings.min_rcond)) {
+    std::ostringstream msg;
+    msg << "U11 of the stable invariant subspace is singular to working precision (rcond " << rcond
+        << ")";
+    detail = msg.str();
+    return RiccatiStatus::kSingularSolve;
+  }
+  rhs_ = u.bottomLeftCorner(n, n).transpose();
+  lu_.solve(rhs_);
+  x.resize(n, n);
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i <= j; ++i) {
+      const double v = 0.5 * (rhs_(i, j) + rhs_(j, i)) * s * d_(i) * d_(j);
+      x(i, j) = v;
+      x(j, i) = v;
+    }
+  }
+  if (!x.allFinite()) {
+    detail = "the solution overflowed";
+    return RiccatiStatus::kSingularSolve;
+  }
+  return RiccatiStatus::kSuccess;
+}
+
+double exact_line_search(double alpha, double beta, double gamma) {
+  auto f = [&](double t) {
+    return alpha * (1 - t) * (1 - t) - 2 * beta * (1 - t) * t * t + gamma * t * t * t * t;
+  };
+  // f'(t) = 4 gamma t^3 + 6 beta t^2 + (2 alpha - 4 beta) t - 2 alpha; f'(0) = -2 alpha <= 0.
+  double best_t = 1.0, best_f = f(1.0);
+  auto consider = [&](double t) {
+    if (!(t >= 0.0 && t <= 2.0)) return;
+    const double v = f(t);
+    if (v < best_f) {
+      best_f = v;
+      best_t = t;
+    }
+  };
+  consider(2.0);
+  const double c3 = 4 * gamma, c2 = 6 * beta, c1 = 2 * alpha - 4 * beta, c0 = -2 * alpha;
+  auto df = [&](double t) { return ((c3 * t + c2) * t + c1) * t + c0; };
+  auto ddf = [&](double t) { return (3 * c3 * t + 2 * c2) * t + c1; };
+  // Roots of f' in [0, 2]: bracket on a grid, then safeguarded Newton/bisection.
+  constexpr int kGrid = 16;
+  double lo = 0.0, flo = df(0.0);
+  for (int k = 1; k <= kGrid; ++k) {
+    const double hi = 2.0 * k / kGrid;
+    const double fhi = df(hi);
+    if ((flo <= 0.0 && fhi >= 0.0) || (flo >= 0.0 && fhi <= 0.0)) {
+      double a = lo, b = hi, fa = flo;
+      double t = 0.5 * (a + b);
+      for (int it = 0; it < 60; ++it) {
+        const double ft = df(t);
+        if (ft == 0.0) break;
+        if ((fa < 0.0) == (ft < 0.0)) {
+          a = t;
+          fa = ft;
+        } else {
+          b = t;
+        }
+        const double d = ddf(t);
+        double next = d != 0.0 ? t - ft / d : 0.5 * (a + b);
+        if (!(next > a && next < b)) next = 0.5 * (a + b);
+        if (std::abs(next - t) <= 1e-16 * std::max(1.0, t)) {
+          t = next;
+          break;
+        }
+        t = next;
+      }
+      consider(t);
+    }
+    lo = hi;
+    flo = fhi;
+  }
+  return best_t;
+}
+
+void NewtonCare::resize(int n) {
+  if (n == n_) return;
+  n_ = n;
+  r_.resize(n, n);
+  work_.resize(n, n);
+  ac_.resize(n, n);
+  step_.resize(n, n);
+  v_.resize(n, n);
+  gn_.resize(n, n);
+  best_.resize(n, n);
+}
+
+NewtonOutcome NewtonCare::iterate(const PreparedCare& care, const RiccatiSettings& settings,
+                                  Eigen::MatrixXd& x, int max_steps, double tolerance) {
+  const int n = care.n;
+  resize(n);
+  if (lyapunov_.settings().kronecker_max_n != settings.kronecker_max_n) {
+    LyapunovSettings ls;
+    ls.kronecker_max_n = settings.kronecker_max_n;
+    lyapunov_ = LyapunovSolver(ls);
+  }
+  const Eigen::MatrixXd& g = *care.G;
+  NewtonOutcome out;
+  out.rcond = std::numeric_limits<double>::quiet_NaN();
+  out.residual = care_residual(care.problem->A, g, care.problem->Q, x, r_, work_);
+  for (;;) {
+    if (out.residual <= tolerance) {
+      out.converged = true;
+      return out;
+    }
+    if (out.iterations >= max_steps) return out;
+    ac_ = care.problem->A;
+    ac_.noalias() -= g * x;
+    const LyapunovStatus ls = lyapunov_.solve(ac_, r_, step_);
+    if (ls != LyapunovStatus::kSuccess) {
+      out.status = RiccatiStatus::kNoConvergence;
+      return out;
+    }
+    out.rcond = lyapunov_.rcond();
+    gn_.noalias() = g * step_;
+    v_.noalias() = step_ * gn_;
+    const double alpha = r_.squaredNorm();
+    const double beta = (r_.array() * v_.array()).sum();
+    const double gamma = v_.squaredNorm();
+    const double t = exact_line_search(alpha, beta, gamma);
+    best_ = x;
+    x.noalias() += t * step_;
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < j; ++i) x(i, j) = x(j, i) = 0.5 * (x(i, j) + x(j, i));
+    ++out.iterations;
+    const double previous = out.residual;
+    out.residual = care_residual(care.problem->A, g, care.problem->Q, x, r_, work_);
+    const double step_size = std::abs(t) * step_.cwiseAbs().colwise().sum().maxCoeff();
+    const double x_size = x.cwiseAbs().colwise().sum().maxCoeff();
+    if (!(out.residual < previous)) {
+      // No progress (rounding level): keep the better iterate.
+      if (!(out.residual <= previous)) {
+        x = best_;
+        out.residual = care_residual(care.problem->A, g, care.problem->Q, x, r_, work_);
+      }
+      out.converged = out.residual <= tolerance;
+      return out;
+    }
+    if (step_size <= settings.step_tolerance * x_size) {
+      out.converged = true;
+      return out;
+    }
+  }
+}
+
+}  // namespace sdre::detail

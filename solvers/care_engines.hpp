@@ -1,0 +1,61 @@
+#pragma once
+// The two algorithms behind the Riccati backends, each written once and shared: the Schur
+// method (Laub 1979) and the Newton step with exact line search (Kleinman 1968; Benner & Byers
+// 1998). The Schur backend is the first plus optional Newton refinement; the Newton-Kleinman
+// backend is the second started from a warm start or from the first. Internal to solvers/.
+#include <Eigen/Core>
+#include <string>
+
+#include "solvers/detail/small_lu.hpp"
+#include "solvers/lyapunov.hpp"
+#include "solvers/real_schur.hpp"
+#include "solvers/riccati_solver.hpp"
+
+namespace sdre::detail {
+
+// Laub's method: ordered real Schur form of the (scaled, balanced) Hamiltonian
+//     H = [A, -G; -Q, -A^T],
+// X = U21 U11^{-1} from a solve with an rcond check, symmetrised, scaling undone.
+class SchurCare {
+ public:
+  // Writes X; returns kSuccess or the reason there is no X. rcond is that of U11.
+  RiccatiStatus solve(const PreparedCare& care, const RiccatiSettings& settings, Eigen::MatrixXd& x,
+                      double& rcond, std::string& detail);
+
+ private:
+  void resize(int n);
+  int n_ = -1;
+  Eigen::MatrixXd a_, g_, q_, h_, m_, rhs_;
+  Eigen::VectorXd d_, sca_;
+  RealSchur schur_;
+  SmallLu lu_;
+};
+
+struct NewtonOutcome {
+  RiccatiStatus status = RiccatiStatus::kSuccess;
+  int iterations = 0;
+  bool converged = false;  // reached the residual tolerance (or the step criterion)
+  double residual = 0.0;   // normalised residual of the returned X
+  double rcond = 0.0;      // of the last Lyapunov solve (NaN for Bartels-Stewart)
+};
+
+// Newton steps on X, in step form: (A - G X)^T N + N (A - G X) + R(X) = 0, X <- X + t N with t
+// minimising ||R(X + t N)||_F on [0, 2], where R(X + tN) = (1 - t) R(X) - t^2 N G N.
+// Stops when the normalised residual <= tolerance, the step is at rounding level, the residual
+// stops decreasing (keeping the best X), or after max_steps steps.
+class NewtonCare {
+ public:
+  NewtonOutcome iterate(const PreparedCare& care, const RiccatiSettings& settings,
+                        Eigen::MatrixXd& x, int max_steps, double tolerance);
+
+ private:
+  void resize(int n);
+  int n_ = -1;
+  Eigen::MatrixXd r_, work_, ac_, step_, v_, gn_, best_;
+  LyapunovSolver lyapunov_;
+};
+
+// argmin over [0, 2] of f(t) = alpha (1 - t)^2 - 2 beta (1 - t) t^2 + gamma t^4 (Benner-Byers).
+double exact_line_search(double alpha, double beta, double gamma);
+
+}  // namespace sdre::detail

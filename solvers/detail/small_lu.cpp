@@ -1,0 +1,131 @@
+#include "solvers/detail/small_lu.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace sdre::detail {
+
+void SmallLu::resize(int n) {
+  if (n == n_) return;
+  n_ = n;
+  lu_.resize(n, n);
+  piv_.assign(n, 0);
+  x_.resize(n);
+  y_.resize(n);
+}
+
+bool SmallLu::factorize(const Eigen::Ref<const Eigen::MatrixXd>& a) {
+  resize(static_cast<int>(a.rows()));
+  lu_ = a;
+  return factorize_in_place();
+}
+
+bool SmallLu::factorize_in_place() {
+  const int n = n_;
+  double* a = lu_.data();
+  norm1_ = 0.0;
+  for (int j = 0; j < n; ++j) {
+    double c = 0.0;
+    for (int i = 0; i < n; ++i) c += std::abs(a[i + j * n]);
+    norm1_ = std::max(norm1_, c);
+  }
+  singular_ = false;
+  for (int k = 0; k < n; ++k) {
+    int p = k;
+    double best = std::abs(a[k + k * n]);
+    for (int i = k + 1; i < n; ++i) {
+      const double v = std::abs(a[i + k * n]);
+      if (v > best) {
+        best = v;
+        p = i;
+      }
+    }
+    piv_[k] = p;
+    if (p != k)
+      for (int j = 0; j < n; ++j) std::swap(a[k + j * n], a[p + j * n]);
+    const double pivot = a[k + k * n];
+    if (pivot == 0.0) {
+      singular_ = true;
+      continue;
+    }
+    const double inv = 1.0 / pivot;
+    for (int i = k + 1; i < n; ++i) a[i + k * n] *= inv;
+    for (int j = k + 1; j < n; ++j) {
+      const double akj = a[k + j * n];
+      if (akj == 0.0) continue;
+      for (int i = k + 1; i < n; ++i) a[i + j * n] -= a[i + k * n] * akj;
+    }
+  }
+  return !singular_;
+}
+
+void SmallLu::solve(Eigen::Ref<Eigen::MatrixXd> b) const {
+  const int n = n_;
+  const double* a = lu_.data();
+  for (Eigen::Index c = 0; c < b.cols(); ++c) {
+    double* x = b.col(c).data();
+    for (int k = 0; k < n; ++k)
+      if (piv_[k] != k) std::swap(x[k], x[piv_[k]]);
+    for (int j = 0; j < n; ++j) {
+      const double xj = x[j];
+      for (int i = j + 1; i < n; ++i) x[i] -= a[i + j * n] * xj;
+    }
+    for (int j = n - 1; j >= 0; --j) {
+      x[j] /= a[j + j * n];
+      const double xj = x[j];
+      for (int i = 0; i < j; ++i) x[i] -= a[i + j * n] * xj;
+    }
+  }
+}
+
+void SmallLu::solve_transposed(Eigen::Ref<Eigen::MatrixXd> b) const {
+  const int n = n_;
+  const double* a = lu_.data();
+  for (Eigen::Index c = 0; c < b.cols(); ++c) {
+    double* x = b.col(c).data();
+    // U^T z = b
+    for (int j = 0; j < n; ++j) {
+      double s = x[j];
+      for (int i = 0; i < j; ++i) s -= a[i + j * n] * x[i];
+      x[j] = s / a[j + j * n];
+    }
+    // L^T w = z
+    for (int j = n - 1; j >= 0; --j) {
+      double s = x[j];
+      for (int i = j + 1; i < n; ++i) s -= a[i + j * n] * x[i];
+      x[j] = s;
+    }
+    for (int k = n - 1; k >= 0; --k)
+      if (piv_[k] != k) std::swap(x[k], x[piv_[k]]);
+  }
+}
+
+double SmallLu::rcond() {
+  const int n = n_;
+  if (n == 0) return 1.0;
+  if (singular_ || norm1_ == 0.0) return 0.0;
+  x_.setConstant(1.0 / n);
+  double estimate = 0.0;
+  for (int iteration = 0; iteration < 5; ++iteration) {
+    y_ = x_;
+    solve(y_);
+    estimate = y_.lpNorm<1>();
+    for (int i = 0; i < n; ++i) x_(i) = y_(i) >= 0.0 ? 1.0 : -1.0;
+    solve_transposed(x_);
+    Eigen::Index j = 0;
+    const double zmax = x_.cwiseAbs().maxCoeff(&j);
+    // Hager's stopping test ||z||_inf <= z^T x_old, where z^T x_old = sign(y)^T y = ||y||_1.
+    if (zmax <= estimate) break;
+    x_.setZero();
+    x_(j) = 1.0;
+  }
+  // Higham's alternative lower bound guards against the estimator's worst cases.
+  for (int i = 0; i < n; ++i)
+    x_(i) = (i % 2 == 0 ? 1.0 : -1.0) * (1.0 + double(i) / std::max(1, n - 1));
+  solve(x_);
+  estimate = std::max(estimate, 2.0 * x_.lpNorm<1>() / (3.0 * n));
+  if (!std::isfinite(estimate)) return 0.0;
+  return 1.0 / (norm1_ * estimate);
+}
+
+}  // namespace sdre::detail

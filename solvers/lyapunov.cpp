@@ -1,0 +1,120 @@
+#include "solvers/lyapunov.hpp"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include "solvers/detail/lapack.hpp"
+
+namespace sdre {
+
+void LyapunovSolver::resize(int n) {
+  if (n == n_) return;
+  n_ = n;
+  t_.resize(n, n);
+  u_.resize(n, n);
+  c_.resize(n, n);
+  tmp_.resize(n, n);
+  schur_.resize(n);
+  const int m = n * (n + 1) / 2;
+  lu_.resize(m);
+  rhs_.resize(m, 1);
+}
+
+LyapunovStatus LyapunovSolver::solve(const Eigen::Ref<const Eigen::MatrixXd>& ac,
+                                     const Eigen::Ref<const Eigen::MatrixXd>& w,
+                                     Eigen::MatrixXd& y) {
+  if (ac.rows() != ac.cols() || w.rows() != ac.rows() || w.cols() != ac.cols()) {
+    throw std::invalid_argument("LyapunovSolver::solve: Ac and W must be square of one size, got " +
+                                std::to_string(ac.rows()) + "x" + std::to_string(ac.cols()) +
+                                " and " + std::to_string(w.rows()) + "x" +
+                                std::to_string(w.cols()));
+  }
+  const int n = static_cast<int>(ac.rows());
+  const bool kronecker =
+      settings_.method == LyapunovMethod::kKronecker ||
+      (settings_.method == LyapunovMethod::kAuto && n <= settings_.kronecker_max_n);
+  if (kronecker) return solve_kronecker(ac, w, y);
+  const LyapunovStatus status = factorize(ac);
+  if (status != LyapunovStatus::kSuccess) return status;
+  return solve_factorized(w, y);
+}
+
+LyapunovStatus LyapunovSolver::factorize(const Eigen::Ref<const Eigen::MatrixXd>& ac) {
+  resize(static_cast<int>(ac.rows()));
+  if (!schur_.compute(ac, true)) return LyapunovStatus::kSchurFailed;
+  t_ = schur_.t();
+  u_ = schur_.u();
+  return LyapunovStatus::kSuccess;
+}
+
+void LyapunovSolver::set_schur(const Eigen::Ref<const Eigen::MatrixXd>& t,
+                               const Eigen::Ref<const Eigen::MatrixXd>& u) {
+  if (t.rows() != t.cols() || u.rows() != t.rows() || u.cols() != t.cols()) {
+    throw std::invalid_argument("LyapunovSolver::set_schur: T and U must be square of one size");
+  }
+  resize(static_cast<int>(t.rows()));
+  t_ = t;
+  u_ = u;
+}
+
+LyapunovStatus LyapunovSolver::solve_factorized(const Eigen::Ref<const Eigen::MatrixXd>& w,
+                                                Eigen::MatrixXd& y) {
+  const int n = n_;
+  if (w.rows() != n || w.cols() != n) {
+    throw std::invalid_argument("LyapunovSolver::solve_factorized: W must be " + std::to_string(n) +
+                                "x" + std::to_string(n));
+  }
+  rcond_ = std::numeric_limits<double>::quiet_NaN();
+  // C = -U^T W U
+  tmp_.noalias() = w * u_;
+  c_.noalias() = -u_.transpose() * tmp_;
+  const int isgn = 1;
+  double scale = 1.0;
+  int info = 0;
+  dtrsyl_("T", "N", &isgn, &n, &n, t_.data(), &n, t_.data(), &n, c_.data(), &n, &scale, &info, 1,
+          1);
+  if (info == 1 || !(scale > 0.0)) return LyapunovStatus::kSingular;
+  if (scale != 1.0) c_ /= scale;
+  tmp_.noalias() = u_ * c_;
+  y.resize(n, n);
+  y.noalias() = tmp_ * u_.transpose();
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < j; ++i) y(i, j) = y(j, i) = 0.5 * (y(i, j) + y(j, i));
+  if (!y.allFinite()) return LyapunovStatus::kSingular;
+  return LyapunovStatus::kSuccess;
+}
+
+LyapunovStatus LyapunovSolver::solve_kronecker(const Eigen::Ref<const Eigen::MatrixXd>& ac,
+                                               const Eigen::Ref<const Eigen::MatrixXd>& w,
+                                               Eigen::MatrixXd& y) {
+  const int n = static_cast<int>(ac.rows());
+  resize(n);
+  // Unknown (k, l), k <= l, stored at index l (l + 1) / 2 + k; equation (i, j), i <= j, likewise:
+  // sum_k Ac(k, i) Y(k, j) + sum_k Y(i, k) Ac(k, j) = -W(i, j).
+  auto index = [](int k, int l) { return k <= l ? l * (l + 1) / 2 + k : k * (k + 1) / 2 + l; };
+  Eigen::MatrixXd& m = lu_.lu();
+  m.setZero();
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i <= j; ++i) {
+      const int row = index(i, j);
+      for (int k = 0; k < n; ++k) {
+        m(row, index(k, j)) += ac(k, i);
+        m(row, index(i, k)) += ac(k, j);
+      }
+      rhs_(row, 0) = -w(i, j);
+    }
+  }
+  const bool ok = lu_.factorize_in_place();
+  rcond_ = ok ? lu_.rcond() : 0.0;
+  if (!ok || rcond_ < settings_.min_rcond) return LyapunovStatus::kSingular;
+  lu_.solve(rhs_);
+  y.resize(n, n);
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i <= j; ++i) y(i, j) = y(j, i) = rhs_(index(i, j), 0);
+  if (!y.allFinite()) return LyapunovStatus::kSingular;
+  return LyapunovStatus::kSuccess;
+}
+
+}  // namespace sdre

@@ -1,0 +1,289 @@
+#include "solvers/real_schur.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "solvers/detail/lapack.hpp"
+
+namespace sdre {
+
+void RealSchur::resize(int n) {
+  if (n < 0) throw std::invalid_argument("RealSchur: size must be >= 0, got " + std::to_string(n));
+  if (n == n_) return;
+  n_ = n;
+  t_.resize(n, n);
+  u_.resize(n, n);
+  wr_.resize(n);
+  wi_.resize(n);
+  ort_.resize(n);
+  work_.resize(std::max(1, n));
+  select_.assign(n, 0);
+  iwork_.assign(1, 0);
+}
+
+double RealSchur::spectral_abscissa() const {
+  double a = -std::numeric_limits<double>::infinity();
+  for (int i = 0; i < n_; ++i) a = std::max(a, wr_(i));
+  return a;
+}
+
+bool RealSchur::compute(const Eigen::Ref<const Eigen::MatrixXd>& m, bool compute_u) {
+  if (m.rows() != m.cols()) throw std::invalid_argument("RealSchur: matrix must be square");
+  resize(static_cast<int>(m.rows()));
+  t_ = m;
+  sweeps_ = 0;
+  if (n_ == 0) return true;
+  hessenberg(compute_u);
+  return francis_qr(compute_u);
+}
+
+// Householder reduction to upper Hessenberg form (EISPACK orthes/ortran), U accumulated.
+void RealSchur::hessenberg(bool compute_u) {
+  const int n = n_;
+  double* h = t_.data();
+  const int ld = n;
+  auto H = [h, ld](int i, int j) -> double& { return h[i + j * ld]; };
+  const int high = n - 1;
+  for (int m = 1; m <= high - 1; ++m) {
+    double scale = 0.0;
+    for (int i = m; i <= high; ++i) scale += std::abs(H(i, m - 1));
+    if (scale == 0.0) {
+      ort_(m) = 0.0;
+      continue;
+    }
+    double hh = 0.0;
+    for (int i = high; i >= m; --i) {
+      ort_(i) = H(i, m - 1) / scale;
+      hh += ort_(i) * ort_(i);
+    }
+    double g = std::sqrt(hh);
+    if (ort_(m) > 0) g = -g;
+    hh -= ort_(m) * g;
+    ort_(m) -= g;
+    for (int j = m; j < n; ++j) {
+      double f = 0.0;
+      for (int i = high; i >= m; --i) f += ort_(i) * H(i, j);
+      f /= hh;
+      for (int i = m; i <= high; ++i) H(i, j) -= f * ort_(i);
+    }
+    for (int i = 0; i <= high; ++i) {
+      double f = 0.0;
+      for (int j = high; j >= m; --j) f += ort_(j) * H(i, j);
+      f /= hh;
+      for (int j = m; j <= high; ++j) H(i, j) -= f * ort_(j);
+    }
+    ort_(m) *= scale;
+    H(m, m - 1) = scale * g;
+  }
+  if (compute_u) {
+    u_.setIdentity();
+    double* v = u_.data();
+    auto V = [v, ld](int i, int j) -> double& { return v[i + j * ld]; };
+    for (int m = high - 1; m >= 1; --m) {
+      if (H(m, m - 1) == 0.0) continue;
+      for (int i = m + 1; i <= high; ++i) ort_(i) = H(i, m - 1);
+      for (int j = m; j <= high; ++j) {
+        double g = 0.0;
+        for (int i = m; i <= high; ++i) g += ort_(i) * V(i, j);
+        // Double division avoids possible underflow (EISPACK).
+        g = (g / ort_(m)) / H(m, m - 1);
+        for (int i = m; i <= high; ++i) V(i, j) += g * ort_(i);
+      }
+    }
+  }
+  for (int j = 0; j < n; ++j)
+    for (int i = j + 2; i < n; ++i) H(i, j) = 0.0;
+}
+
+// Francis double-shift QR on the Hessenberg matrix (EISPACK hqr2, Schur part), with the 2x2
+// blocks standardised by dlanv2 as LAPACK dlahqr does.
+bool RealSchur::francis_qr(bool compute_u) {
+  const int nn = n_;
+  const int ld = n_;
+  double* h = t_.data();
+  double* v = u_.data();
+  auto H = [h, ld](int i, int j) -> double& { return h[i + j * ld]; };
+  auto V = [v, ld](int i, int j) -> double& { return v[i + j * ld]; };
+  const double eps = std::numeric_limits<double>::epsilon();
+  const int max_sweeps = max_iterations_per_eigenvalue * std::max(10, nn);
+  int n = nn - 1;
+  double exshift = 0.0;
+  double norm = 0.0;
+  for (int i = 0; i < nn; ++i)
+    for (int j = std::max(i - 1, 0); j < nn; ++j) norm += std::abs(H(i, j));
+  if (norm == 0.0) norm = 1.0;
+  int iter = 0;
+  double p = 0, q = 0, r = 0, s = 0, z = 0, w = 0, x = 0, y = 0;
+  while (n >= 0) {
+    int l = n;
+    while (l > 0) {
+      s = std::abs(H(l - 1, l - 1)) + std::abs(H(l, l));
+      if (s == 0.0) s = norm;
+      if (std::abs(H(l, l - 1)) < eps * s) break;
+      --l;
+    }
+    if (l == n) {
+      H(n, n) += exshift;
+      if (n > 0) H(n, n - 1) = 0.0;
+      wr_(n) = H(n, n);
+      wi_(n) = 0.0;
+      --n;
+      iter = 0;
+    } else if (l == n - 1) {
+      H(n, n) += exshift;
+      H(n - 1, n - 1) += exshift;
+      if (n - 1 > 0) H(n - 1, n - 2) = 0.0;
+      double cs = 0, sn = 0;
+      dlanv2_(&H(n - 1, n - 1), &H(n - 1, n), &H(n, n - 1), &H(n, n), &wr_(n - 1), &wi_(n - 1),
+              &wr_(n), &wi_(n), &cs, &sn);
+      const int first_col = compute_u ? n + 1 : nn;  // eigenvalues only: no off-block updates
+      for (int j = first_col; j < nn; ++j) {
+        const double a = H(n - 1, j), b = H(n, j);
+        H(n - 1, j) = cs * a + sn * b;
+        H(n, j) = cs * b - sn * a;
+      }
+      if (compute_u) {
+        for (int i = 0; i < n - 1; ++i) {
+          const double a = H(i, n - 1), b = H(i, n);
+          H(i, n - 1) = cs * a + sn * b;
+          H(i, n) = cs * b - sn * a;
+        }
+        for (int i = 0; i < nn; ++i) {
+          const double a = V(i, n - 1), b = V(i, n);
+          V(i, n - 1) = cs * a + sn * b;
+          V(i, n) = cs * b - sn * a;
+        }
+      }
+      n -= 2;
+      iter = 0;
+    } else {
+      if (++sweeps_ > max_sweeps) return false;
+      x = H(n, n);
+      y = H(n - 1, n - 1);
+      w = H(n, n - 1) * H(n - 1, n);
+      if (iter == 10) {  // Wilkinson's exceptional shift
+        exshift += x;
+        for (int i = 0; i <= n; ++i) H(i, i) -= x;
+        s = std::abs(H(n, n - 1)) + std::abs(H(n - 1, n - 2));
+        x = y = 0.75 * s;
+        w = -0.4375 * s * s;
+      }
+      if (iter == 30) {  // a second exceptional shift
+        s = (y - x) / 2.0;
+        s = s * s + w;
+        if (s > 0) {
+          s = std::sqrt(s);
+          if (y < x) s = -s;
+          s = x - w / ((y - x) / 2.0 + s);
+          for (int i = 0; i <= n; ++i) H(i, i) -= s;
+          exshift += s;
+          x = y = w = 0.964;
+        }
+      }
+      ++iter;
+      // Two consecutive small subdiagonal elements.
+      int m = n - 2;
+      while (m >= l) {
+        z = H(m, m);
+        r = x - z;
+        s = y - z;
+        p = (r * s - w) / H(m + 1, m) + H(m, m + 1);
+        q = H(m + 1, m + 1) - z - r - s;
+        r = H(m + 2, m + 1);
+        s = std::abs(p) + std::abs(q) + std::abs(r);
+        p /= s;
+        q /= s;
+        r /= s;
+        if (m == l) break;
+        if (std::abs(H(m, m - 1)) * (std::abs(q) + std::abs(r)) <
+            eps * (std::abs(p) *
+                   (std::abs(H(m - 1, m - 1)) + std::abs(z) + std::abs(H(m + 1, m + 1))))) {
+          break;
+        }
+        --m;
+      }
+      for (int i = m + 2; i <= n; ++i) {
+        H(i, i - 2) = 0.0;
+        if (i > m + 2) H(i, i - 3) = 0.0;
+      }
+      const int row_end = compute_u ? nn : n + 1;
+      const int col_begin = compute_u ? 0 : l;
+      for (int k = m; k <= n - 1; ++k) {
+        const bool notlast = (k != n - 1);
+        if (k != m) {
+          p = H(k, k - 1);
+          q = H(k + 1, k - 1);
+          r = notlast ? H(k + 2, k - 1) : 0.0;
+          x = std::abs(p) + std::abs(q) + std::abs(r);
+          if (x == 0.0) continue;
+          p /= x;
+          q /= x;
+          r /= x;
+        }
+        s = std::sqrt(p * p + q * q + r * r);
+        if (p < 0) s = -s;
+        if (s == 0.0) continue;
+        if (k != m) {
+          H(k, k - 1) = -s * x;
+        } else if (l != m) {
+          H(k, k - 1) = -H(k, k - 1);
+        }
+        p += s;
+        x = p / s;
+        y = q / s;
+        z = r / s;
+        q /= p;
+        r /= p;
+        for (int j = k; j < row_end; ++j) {
+          double t = H(k, j) + q * H(k + 1, j);
+          if (notlast) {
+            t += r * H(k + 2, j);
+            H(k + 2, j) -= t * z;
+          }
+          H(k, j) -= t * x;
+          H(k + 1, j) -= t * y;
+        }
+        const int col_end = std::min(n, k + 3);
+        for (int i = col_begin; i <= col_end; ++i) {
+          double t = x * H(i, k) + y * H(i, k + 1);
+          if (notlast) {
+            t += z * H(i, k + 2);
+            H(i, k + 2) -= t * r;
+          }
+          H(i, k) -= t;
+          H(i, k + 1) -= t * q;
+        }
+        if (compute_u) {
+          for (int i = 0; i < nn; ++i) {
+            double t = x * V(i, k) + y * V(i, k + 1);
+            if (notlast) {
+              t += z * V(i, k + 2);
+              V(i, k + 2) -= t * r;
+            }
+            V(i, k) -= t;
+            V(i, k + 1) -= t * q;
+          }
+        }
+      }
+    }
+  }
+  return true;
+}
+
+int RealSchur::reorder_stable_first() {
+  const int n = n_;
+  if (n == 0) return 0;
+  for (int i = 0; i < n; ++i) select_[i] = wr_(i) < 0.0 ? 1 : 0;
+  int m = 0, info = 0;
+  double s_cond = 0, sep = 0;
+  const int lwork = std::max(1, n);
+  const int liwork = 1;
+  dtrsen_("N", "V", select_.data(), &n, t_.data(), &n, u_.data(), &n, wr_.data(), wi_.data(), &m,
+          &s_cond, &sep, work_.data(), &lwork, iwork_.data(), &liwork, &info, 1, 1);
+  if (info != 0) return -1;
+  return m;
+}
+
+}  // namespace sdre

@@ -1,0 +1,57 @@
+#pragma once
+// Real Schur factorisation M = U T U^T of a small dense matrix, with the 2x2 blocks of complex
+// pairs in LAPACK's standardised form (equal diagonal, off-diagonals of opposite sign), and the
+// reordering of a chosen set of eigenvalues to the leading block (LAPACK dtrsen).
+//
+// Why not Eigen::RealSchur: it does not reorder, does not standardise its 2x2 blocks (dtrsen needs
+// them standardised) and, for the 4..8-sized matrices of an SDRE loop, spends most of its time in
+// expression overhead. The kernel here is the Householder Hessenberg reduction followed by the
+// Francis double-shift QR iteration (Wilkinson & Reinsch, EISPACK orthes/hqr2) on raw column-major
+// storage, with LAPACK's dlanv2 for the 2x2 blocks. Eigenvalues-only calls restrict the updates to
+// the active window and skip U. After the first call for a given size nothing is allocated.
+#include <Eigen/Core>
+#include <vector>
+
+namespace sdre {
+
+class RealSchur {
+ public:
+  RealSchur() = default;
+  explicit RealSchur(int n) { resize(n); }
+  void resize(int n);
+
+  // Factorises M (square, finite). With compute_u = false only the eigenvalues (and a T that is
+  // similar to M only on its diagonal blocks) are computed. Returns false if the QR iteration did
+  // not converge within max_iterations_per_eigenvalue * n sweeps (T, U, eigenvalues then invalid).
+  bool compute(const Eigen::Ref<const Eigen::MatrixXd>& m, bool compute_u = true);
+
+  // Reorders T (and U) so that the eigenvalues with negative real part lead. Requires a previous
+  // successful compute(m, true). Returns the number of eigenvalues moved to the leading block, or
+  // -1 if dtrsen could not swap two blocks (eigenvalues too close: the reordering is
+  // ill-conditioned).
+  int reorder_stable_first();
+
+  int size() const { return n_; }
+  const Eigen::MatrixXd& t() const { return t_; }
+  const Eigen::MatrixXd& u() const { return u_; }
+  // Eigenvalues in the order of the diagonal blocks of T.
+  const Eigen::VectorXd& eigenvalues_real() const { return wr_; }
+  const Eigen::VectorXd& eigenvalues_imag() const { return wi_; }
+  // Largest real part (the spectral abscissa); -inf for n = 0.
+  double spectral_abscissa() const;
+  // Sweeps of the last compute.
+  int sweeps() const { return sweeps_; }
+
+  int max_iterations_per_eigenvalue = 40;  // LAPACK dlahqr uses 30 per eigenvalue (ITMAX)
+
+ private:
+  void hessenberg(bool compute_u);
+  bool francis_qr(bool compute_u);
+  int n_ = -1;
+  int sweeps_ = 0;
+  Eigen::MatrixXd t_, u_;
+  Eigen::VectorXd wr_, wi_, ort_, work_;
+  std::vector<int> select_, iwork_;
+};
+
+}  // namespace sdre

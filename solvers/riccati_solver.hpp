@@ -1,0 +1,163 @@
+#pragma once
+// Continuous algebraic Riccati equation (CARE), paper eq. (5) at every sample:
+//     A^T X + X A - X G X + Q = 0,   G = B R^{-1} B^T,
+// for the stabilising solution X (A - G X Hurwitz), with the gain K = R^{-1} B^T X.
+//
+// One interface, several backends (Drake SolverBase::Solve -> DoSolve): the public non-virtual
+// solve() validates the problem once (finite, shapes, Q symmetric PSD, R symmetric PD), forms G,
+// checks stabilisability (a PBH test, or a warm start X0 with A - G X0 Hurwitz as its certificate)
+// and then calls the backend's private do_solve(). Numerical outcomes are a RiccatiStatus in the
+// result, never an exception; a failed solve returns X and K filled with NaN, never a silently
+// wrong X. Backends are final classes created by name with make_riccati_solver().
+//
+// Hot path: a solver keeps its workspaces, so after the first call for a given (n, m)
+// solve(problem, warm_start, result) allocates nothing.
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "solvers/real_schur.hpp"
+#include "solvers/stabilisability.hpp"
+
+namespace sdre {
+
+enum class RiccatiStatus {
+  kSuccess,
+  kInputNotFinite,      // an entry of A, B, Q, R or the warm start is NaN or infinite
+  kShapesInconsistent,  // A not n x n, B not n x m, Q not n x n, R not m x m, warm start not n x n
+  kQNotSymmetricPsd,    // Q must be symmetric positive semidefinite
+  kRNotSymmetricPd,     // R must be symmetric positive definite (and not singular in practice)
+  kNotStabilisable,     // (A, B) has an uncontrollable mode with Re lambda >= 0
+  kHamiltonianImaginaryAxis,  // Hamiltonian eigenvalues on/near the imaginary axis: no stabilising
+                              // X
+  kSingularSolve,             // U11 of the stable subspace singular: X would be meaningless
+  kNoConvergence,             // an iteration (QR, Newton) did not reach its tolerance
+};
+
+// In words a control engineer uses, e.g. "(A, B) is not stabilisable".
+std::string to_string(RiccatiStatus status);
+
+struct RiccatiSettings {
+  // Newton-Kleinman: stop when the normalised residual (see RiccatiResult) is at most this.
+  double residual_tolerance = 1e-13;
+  // Newton-Kleinman: also stop when the step ||t N||_1 <= step_tolerance * ||X||_1 (rounding
+  // level).
+  double step_tolerance = 1e-15;
+  // Newton-Kleinman: iteration limit (a warm start from the previous sample needs 1-3).
+  int max_iterations = 50;
+  // Schur: refine by up to this many Newton steps when the residual exceeds refinement_threshold.
+  int refinement_steps = 2;
+  double refinement_threshold = 1e-14;
+  // Schur: scale Q and G to equal norms (SLICOT SB02MD's SCAL = 'G' in its sqrt form).
+  bool norm_scaling = true;
+  // Schur: symplectic diagonal balancing of the Hamiltonian by powers of 2 (SciPy's balanced=True).
+  bool balancing = true;
+  // Hamiltonian eigenvalues with |Re| <= this * ||H||_1 count as on the axis. A pair on the axis
+  // is a 2x2 Jordan block whose computed real parts are O(sqrt(eps)) = 1.5e-8: the default sits
+  // above that, and far below the slowest closed-loop pole of a sane SDRE.
+  double imaginary_axis_tolerance = 1e-7;
+  // U11 with a smaller reciprocal condition number is singular (SB02MD uses eps).
+  double min_rcond = 2.220446049250313e-16;
+  // Every backend: a result whose normalised residual exceeds this is a failure (kNoConvergence).
+  double max_accepted_residual = 1e-8;
+  // Q symmetric: ||Q - Q^T||_1 <= symmetry_tolerance * ||Q||_1 (likewise R).
+  double symmetry_tolerance = 1e-12;
+  // Q PSD: every pivot of its pivoted LDL^T >= -psd_tolerance * ||Q||_1.
+  double psd_tolerance = 1e-12;
+  // R PD: its Cholesky factor exists and rcond(R) >= r_min_rcond.
+  double r_min_rcond = 1e-14;
+  // PBH test tolerances (see stabilisability.hpp).
+  StabilisabilitySettings stabilisability{};
+  // Lyapunov solves of the Newton steps: Kronecker up to this n, Bartels-Stewart above.
+  int kronecker_max_n = 4;
+  // Compute the closed-loop eigenvalues of A - G X (one eigenvalue computation of an n x n).
+  bool compute_closed_loop_eigenvalues = true;
+};
+
+// Inputs by reference: a problem is a view of the caller's matrices, never a copy.
+struct RiccatiProblem {
+  Eigen::Ref<const Eigen::MatrixXd> A;  // n x n
+  Eigen::Ref<const Eigen::MatrixXd> B;  // n x m
+  Eigen::Ref<const Eigen::MatrixXd> Q;  // n x n, symmetric PSD
+  Eigen::Ref<const Eigen::MatrixXd> R;  // m x m, symmetric PD
+};
+
+struct RiccatiResult {
+  Eigen::MatrixXd X;                         // stabilising solution (NaN unless status == kSuccess)
+  Eigen::MatrixXd K;                         // R^{-1} B^T X
+  Eigen::VectorXcd closed_loop_eigenvalues;  // of A - B K (empty if not computed)
+  // ||R(X)||_1 / (||Q||_1 + 2 ||A||_1 ||X||_1 + ||X||_1^2 ||G||_1), R(X) the CARE residual.
+  double residual = 0.0;
+  int iterations = 0;    // Newton steps (Schur: refinement steps)
+  double rcond = 0.0;    // of the final linear solve (Schur: U11; Newton: Kronecker system)
+  double seconds = 0.0;  // wall time of solve(), validation included
+  RiccatiStatus status = RiccatiStatus::kSuccess;
+  bool warm_started = false;  // Newton-Kleinman used the given X0
+  std::string detail;         // more words on a failure; empty on success
+  bool ok() const { return status == RiccatiStatus::kSuccess; }
+};
+
+// Normalised CARE residual of X (symmetric); `work` is resized to n x n if needed.
+double care_residual(const Eigen::Ref<const Eigen::MatrixXd>& a,
+                     const Eigen::Ref<const Eigen::MatrixXd>& g,
+                     const Eigen::Ref<const Eigen::MatrixXd>& q,
+                     const Eigen::Ref<const Eigen::MatrixXd>& x, Eigen::MatrixXd& residual,
+                     Eigen::MatrixXd& work);
+
+// What solve() hands to a backend: the validated problem and what it derived from it.
+struct PreparedCare {
+  const RiccatiProblem* problem = nullptr;
+  int n = 0, m = 0;
+  const Eigen::MatrixXd* G = nullptr;  // B R^{-1} B^T
+  double norm_a = 0, norm_q = 0, norm_g = 0;
+  const Eigen::MatrixXd* warm_start = nullptr;  // symmetrised, with A - G X0 Hurwitz; else null
+};
+
+class RiccatiSolver {
+ public:
+  explicit RiccatiSolver(RiccatiSettings settings) : settings_(settings) {}
+  virtual ~RiccatiSolver() = default;
+  RiccatiSolver(const RiccatiSolver&) = delete;
+  RiccatiSolver& operator=(const RiccatiSolver&) = delete;
+
+  virtual std::string name() const = 0;
+  const RiccatiSettings& settings() const { return settings_; }
+
+  RiccatiResult solve(const RiccatiProblem& problem);
+  RiccatiResult solve(const RiccatiProblem& problem,
+                      const Eigen::Ref<const Eigen::MatrixXd>& warm_start);
+  // Allocation-free form: reuses result's storage; warm_start may be null.
+  void solve(const RiccatiProblem& problem, const Eigen::MatrixXd* warm_start,
+             RiccatiResult& result);
+
+ protected:
+  // Helpers for backends: the residual of X into result.residual, K, closed-loop eigenvalues.
+  void finish(const PreparedCare& care, RiccatiResult& result);
+  RealSchur& eigen_workspace() { return closed_loop_schur_; }
+
+ private:
+  // Writes result.X, iterations, rcond and status (and may call finish()).
+  virtual void do_solve(const PreparedCare& care, RiccatiResult& result) = 0;
+  bool validate(const RiccatiProblem& problem, const Eigen::MatrixXd* warm_start,
+                RiccatiResult& result);
+  void fail(RiccatiResult& result, RiccatiStatus status, std::string detail) const;
+
+  RiccatiSettings settings_;
+  // Workspace of solve() (sized on the first call for an (n, m)).
+  Eigen::MatrixXd g_, rinv_bt_, warm_, ac_, work_, residual_;
+  Eigen::LLT<Eigen::MatrixXd> r_llt_;
+  Eigen::LDLT<Eigen::MatrixXd> q_ldlt_;
+  RealSchur closed_loop_schur_;
+  StabilisabilityTest stabilisability_;
+};
+
+// The backends the registry knows, in registry order: "schur", "newton-kleinman".
+std::vector<std::string> riccati_solver_names();
+// Throws std::invalid_argument for an unknown name, listing the known ones.
+std::unique_ptr<RiccatiSolver> make_riccati_solver(std::string_view name,
+                                                   RiccatiSettings settings = {});
+
+}  // namespace sdre
