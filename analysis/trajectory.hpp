@@ -1,0 +1,39 @@
+#pragma once
+// The record of one closed-loop run, one row per sample time t_k = k·T (the state measured at
+// t_k, the input computed there and held until t_{k+1}), and how it is written to disk.
+#include <Eigen/Core>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace sdre {
+
+struct TrajectorySample {
+  double t = 0.0;
+  Eigen::VectorXd x;           // [Δq; Δq'] [rad, rad/s]
+  Eigen::VectorXd u;           // Δθ [rad]
+  Eigen::VectorXd elongation;  // l [m]
+  Eigen::VectorXd tension;     // f_t(l) [N]
+  double lyapunov = 0.0;       // V = xᵀ X(x) x
+  double solve_us = 0.0;       // Riccati solve time at this sample [µs] (0 for a fixed gain)
+  double residual = 0.0;       // normalised CARE residual of the X used
+  int iterations = 0;
+  bool fallback = false;  // the gain came from the failure policy, not from this sample's solve
+  int slack_tendons = 0;  // tendons with l ≤ 0 (or clipped to zero tension)
+  int out_of_range_tendons = 0;
+};
+
+struct Trajectory {
+  int joints = 0;
+  int tendons = 0;
+  std::vector<TrajectorySample> samples;
+  // Columns t, dq_1..dq_N, dqdot_1..dqdot_N, u_1..u_M, l_1..l_M, tension_1..tension_M, V,
+  // solve_us, fallback, residual, iterations; doubles with 17 significant digits (round trip).
+  std::string csv() const;
+};
+
+// Writes `text` to `path` atomically (a temporary file in the same directory, then rename), so a
+// reader never sees half a file. Throws std::runtime_error naming the path on failure.
+void write_file_atomically(const std::string& path, const std::string& text);
+
+}  // namespace sdre

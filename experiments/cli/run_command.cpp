@@ -1,0 +1,94 @@
+// `sdre run EXPERIMENT.yaml --out DIR [--force]`: every controller of the experiment in the
+// sampled-data loop, the trajectories, summary.json and the report.
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <atomic>
+#include <csignal>
+#include <iostream>
+#include <memory>
+
+#include "experiments/cli/commands.hpp"
+#include "experiments/experiment_runner.hpp"
+#include "experiments/run_outputs.hpp"
+
+namespace sdre::cli {
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+extern "C" void request_stop(int) { g_stop.store(true); }
+
+struct RunCommandOptions {
+  std::string experiment;
+  std::string out;
+  bool force = false;
+  bool quiet = false;
+};
+
+void run(const RunCommandOptions& options) {
+  const ExperimentConfig config = load_experiment_file(options.experiment);
+  prepare_output_directory(options.out, options.force);
+  const ExperimentSetup setup = make_experiment_setup(config);
+
+  g_stop.store(false);
+  std::signal(SIGINT, request_stop);
+  std::signal(SIGTERM, request_stop);
+  RunOptions run_options;
+  run_options.progress = !options.quiet && isatty(STDERR_FILENO);
+  run_options.stop = &g_stop;
+
+  std::vector<ControllerRun> runs;
+  RunStatus status = RunStatus::kComplete;
+  std::string reason;
+  for (const ControllerConfig& controller : config.controllers) {
+    runs.push_back(run_controller(config, setup, controller, run_options));
+    const ControllerRun& last = runs.back();
+    if (last.status == RunStatus::kInterrupted) {
+      status = RunStatus::kInterrupted;
+      reason = last.config.name + ": " + last.reason;
+      break;
+    }
+    if (last.status == RunStatus::kFailed && status == RunStatus::kComplete) {
+      status = RunStatus::kFailed;
+      reason = last.config.name + ": " + last.reason;
+    }
+  }
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+  write_run_outputs(options.out, config, runs, status, reason);
+
+  if (!options.quiet) {
+    for (const ControllerRun& r : runs) {
+      std::cout << r.config.name << " (" << to_string(r.config.kind) << ", " << r.config.backend
+                << "): " << to_string(r.status);
+      if (r.metrics.settling_time_s) {
+        std::cout << ", settles in " << *r.metrics.settling_time_s << " s";
+      } else {
+        std::cout << ", does not settle";
+      }
+      std::cout << ", peak tension " << r.metrics.peak_tension_N << " N, " << r.solver.fallbacks
+                << " fallbacks";
+      if (!r.reason.empty()) std::cout << "\n  " << r.reason;
+      std::cout << "\n";
+    }
+    std::cout << "results: " << options.out << "/summary.json\n";
+  }
+  if (status != RunStatus::kComplete)
+    throw CommandFailure("run " + to_string(status) + ": " + reason);
+}
+
+}  // namespace
+
+void add_run_command(CLI::App& app) {
+  auto options = std::make_shared<RunCommandOptions>();
+  CLI::App* cmd =
+      app.add_subcommand("run", "Run an experiment's controllers in the sampled-data loop");
+  cmd->add_option("experiment", options->experiment, "Experiment file (YAML)")->required();
+  cmd->add_option("--out", options->out, "Output directory")->required();
+  cmd->add_flag("--force", options->force, "Overwrite the results in an existing output directory");
+  cmd->add_flag("--quiet", options->quiet, "No progress or summary on the terminal");
+  cmd->callback([options] { run(*options); });
+}
+
+}  // namespace sdre::cli

@@ -1,0 +1,174 @@
+#include "experiments/experiment_runner.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <utility>
+
+#include "core/controller.hpp"
+
+namespace sdre {
+
+std::string to_string(RunStatus status) {
+  switch (status) {
+    case RunStatus::kComplete:
+      return "complete";
+    case RunStatus::kFailed:
+      return "failed";
+    case RunStatus::kInterrupted:
+      return "interrupted";
+  }
+  return "unknown";
+}
+
+ExperimentSetup make_experiment_setup(const ExperimentConfig& config) {
+  ArmModel arm(config.arm.parameters);
+  OperatingPoint op = solve_operating_point(arm, config.arm.operating_point);
+  BilinearModel model = bilinear_approximation(arm, op);
+  std::unique_ptr<Plant> plant;
+  switch (config.plant.model) {
+    case PlantModel::kNonlinear:
+      plant = std::make_unique<NonlinearArmPlant>(arm, op, config.plant.coriolis);
+      break;
+    case PlantModel::kBilinear:
+      plant = std::make_unique<BilinearPlant>(model, false);
+      break;
+    case PlantModel::kLinear:
+      plant = std::make_unique<BilinearPlant>(model, true);
+      break;
+  }
+  return {std::move(arm), std::move(op), std::move(model), std::move(plant)};
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+std::unique_ptr<Controller> make_controller(const ExperimentSetup& setup,
+                                            const ControllerConfig& c) {
+  if (c.kind == ControllerKind::kLqr) {
+    return std::make_unique<LqrController>(setup.model, c.Q, c.R, c.backend);
+  }
+  SdreControllerSettings settings;
+  settings.on_failure = c.on_failure == FailurePolicyName::kHoldLastGain
+                            ? FailurePolicy::kHoldLastGain
+                            : FailurePolicy::kLqrGain;
+  settings.warm_start = c.warm_start;
+  return std::make_unique<SdreController>(setup.model, c.Q, c.R, c.backend, settings);
+}
+
+}  // namespace
+
+ControllerRun run_controller(const ExperimentConfig& config, const ExperimentSetup& setup,
+                             const ControllerConfig& controller_config, const RunOptions& options) {
+  ControllerRun run;
+  run.config = controller_config;
+  const ArmModel& arm = setup.arm;
+  const OperatingPoint& op = setup.op;
+  const Plant& plant = *setup.plant;
+  const int nj = arm.joints();
+  const int n = plant.state_size();
+  const int m = plant.input_size();
+  run.trajectory.joints = nj;
+  run.trajectory.tendons = m;
+
+  std::unique_ptr<Controller> controller;
+  try {
+    controller = make_controller(setup, controller_config);
+  } catch (const ControllerSetupError& e) {
+    run.status = RunStatus::kFailed;
+    run.reason = e.what();
+    return run;
+  }
+
+  // The plant's rhs with the held input; switching surfaces for the nonlinear arm's kinks.
+  Eigen::VectorXd u_held = Eigen::VectorXd::Zero(m);
+  OdeFunctions functions;
+  functions.rhs = [&](double, const OdeFunctions::ConstVector& x, OdeFunctions::Vector xdot) {
+    plant.rhs(x, u_held, xdot);
+  };
+  OdeIntegratorSettings integrator_settings = config.plant.integrator;
+  if (plant.has_jacobian()) {
+    functions.jacobian = [&](double, const OdeFunctions::ConstVector& x, OdeFunctions::Matrix j) {
+      plant.jacobian(x, u_held, j);
+    };
+    integrator_settings.analytic_jacobian = true;
+  }
+  if (config.plant.switching && plant.switching_count() > 0) {
+    functions.switching_count = plant.switching_count();
+    functions.switching = [&](double, const OdeFunctions::ConstVector& x, OdeFunctions::Vector g) {
+      plant.switching(x, u_held, g);
+    };
+  }
+  OdeIntegrator integrator(n, std::move(functions), integrator_settings);
+
+  const ScenarioConfig& s = config.scenario;
+  Eigen::VectorXd x(n);
+  x << s.q_initial - s.q_target, s.qdot_initial;
+  const auto steps = static_cast<long>(std::llround(s.duration / s.sample_time));
+  run.trajectory.samples.reserve(static_cast<std::size_t>(steps + 1));
+  ControlSample control;
+  const auto start = Clock::now();
+  for (long k = 0; k <= steps; ++k) {
+    const double t = static_cast<double>(k) * s.sample_time;
+    auto phase = Clock::now();
+    controller->compute(x, control);
+    run.timing.solve_s += seconds_since(phase);
+    if (control.fallback && run.first_fallback.empty()) {
+      run.first_fallback = "t = " + std::to_string(t) + " s: " + control.detail;
+    }
+
+    phase = Clock::now();
+    TrajectorySample sample;
+    sample.t = t;
+    sample.x = x;
+    sample.u = control.u;
+    const TendonState tendons = arm.tendon_state(op.q + x.head(nj), op.theta + control.u);
+    sample.elongation = tendons.elongation;
+    sample.tension = tendons.tension;
+    for (TendonRegime regime : tendons.regime) {
+      sample.slack_tendons += regime == TendonRegime::kSlack || regime == TendonRegime::kClipped;
+      sample.out_of_range_tendons +=
+          regime == TendonRegime::kBelowRange || regime == TendonRegime::kAboveRange;
+    }
+    sample.lyapunov = control.lyapunov;
+    sample.solve_us = control.solve_seconds * 1e6;
+    sample.residual = control.residual;
+    sample.iterations = control.iterations;
+    sample.fallback = control.fallback;
+    run.trajectory.samples.push_back(std::move(sample));
+    run.timing.record_s += seconds_since(phase);
+
+    if (k == steps) break;
+    if (options.stop != nullptr && options.stop->load()) {
+      run.status = RunStatus::kInterrupted;
+      run.reason = "interrupted at t = " + std::to_string(t) + " s";
+      break;
+    }
+    phase = Clock::now();
+    u_held = control.u;
+    const OdeAdvanceResult advanced = integrator.advance(t, t + s.sample_time, x);
+    run.timing.integrate_s += seconds_since(phase);
+    if (!advanced.ok()) {
+      run.status = RunStatus::kFailed;
+      run.reason =
+          "the integrator failed in the sample interval starting at t = " + std::to_string(t) +
+          " s (reached t = " + std::to_string(advanced.t_reached) + " s): " + advanced.message;
+      break;
+    }
+    if (options.progress && k % 50 == 0) {
+      std::fprintf(stderr, "\r  %-12s t = %.3f / %.3f s", controller_config.name.c_str(), t,
+                   s.duration);
+    }
+  }
+  if (options.progress) std::fprintf(stderr, "\r%60s\r", "");
+  run.timing.total_s = seconds_since(start);
+  run.integrator = integrator.statistics();
+  run.metrics = compute_run_metrics(run.trajectory, s.settling_band);
+  run.solver = compute_solver_statistics(run.trajectory);
+  return run;
+}
+
+}  // namespace sdre

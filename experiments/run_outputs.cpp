@@ -1,0 +1,112 @@
+#include "experiments/run_outputs.hpp"
+
+#include <filesystem>
+#include <stdexcept>
+
+#include "sdre/version.hpp"
+#include "solvers/library_versions.hpp"
+
+namespace sdre {
+
+void prepare_output_directory(const std::string& dir, bool force) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (fs::exists(dir, ec)) {
+    if (!fs::is_directory(dir, ec)) {
+      throw std::invalid_argument("--out " + dir + ": exists and is not a directory");
+    }
+    if (!fs::is_empty(dir, ec) && !force) {
+      throw std::invalid_argument(
+          "--out " + dir + ": exists and is not empty; pass --force to overwrite its results");
+    }
+  }
+  fs::create_directories(dir, ec);
+  if (ec)
+    throw std::invalid_argument("--out " + dir + ": cannot be created (" + ec.message() + ")");
+  const fs::path probe = fs::path(dir) / ".sdre-write-test";
+  {
+    std::FILE* f = std::fopen(probe.c_str(), "w");
+    if (f == nullptr) throw std::invalid_argument("--out " + dir + ": is not writable");
+    std::fclose(f);
+  }
+  fs::remove(probe, ec);
+}
+
+namespace {
+nlohmann::json optional_number(const std::optional<double>& v) {
+  return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+}
+}  // namespace
+
+nlohmann::json run_summary(const ExperimentConfig& config, const std::vector<ControllerRun>& runs,
+                           RunStatus status, const std::string& reason) {
+  nlohmann::json controllers = nlohmann::json::array();
+  for (const ControllerRun& run : runs) {
+    const RunMetrics& m = run.metrics;
+    const SolverStatistics& s = run.solver;
+    const OdeStatistics& i = run.integrator;
+    const double samples =
+        static_cast<double>(std::max<std::size_t>(1, run.trajectory.samples.size()));
+    controllers.push_back({
+        {"name", run.config.name},
+        {"kind", to_string(run.config.kind)},
+        {"backend", run.config.backend},
+        {"status", to_string(run.status)},
+        {"reason", run.reason},
+        {"samples", run.trajectory.samples.size()},
+        {"trajectory", run.config.name + "/trajectory.csv"},
+        {"metrics",
+         {{"settling_time_s", optional_number(m.settling_time_s)},
+          {"iae", m.iae},
+          {"itae", m.itae},
+          {"overshoot_deg", m.overshoot_deg},
+          {"peak_tension_N", m.peak_tension_N},
+          {"min_elongation_m", m.min_elongation_m},
+          {"max_elongation_m", m.max_elongation_m},
+          {"slack_samples", m.slack_samples},
+          {"out_of_range_samples", m.out_of_range_samples}}},
+        {"solver",
+         {{"backend", run.config.backend},
+          {"median_us", s.median_us},
+          {"p99_us", s.p99_us},
+          {"max_residual", s.max_residual},
+          {"fallbacks", s.fallbacks},
+          {"solves", s.solves},
+          {"first_fallback", run.first_fallback}}},
+        {"integrator",
+         {{"steps", i.steps},
+          {"rhs_evaluations", i.rhs_evaluations + i.rhs_evaluations_jacobian},
+          {"jacobian_evaluations", i.jacobian_evaluations},
+          {"error_test_failures", i.error_test_failures},
+          {"nonlinear_convergence_failures", i.nonlinear_convergence_failures},
+          {"root_events", i.root_events}}},
+        {"timing",
+         {{"total_s", run.timing.total_s},
+          {"per_sample_us",
+           {{"solve", 1e6 * run.timing.solve_s / samples},
+            {"integrate", 1e6 * run.timing.integrate_s / samples},
+            {"record", 1e6 * run.timing.record_s / samples}}}}},
+    });
+  }
+  nlohmann::json versions = library_versions();
+  versions["sdre"] = kVersion;
+  return {{"status", to_string(status)},   {"reason", reason},
+          {"experiment", config.resolved}, {"versions", versions},
+          {"git_revision", kGitRevision},  {"controllers", controllers}};
+}
+
+nlohmann::json write_run_outputs(const std::string& dir, const ExperimentConfig& config,
+                                 const std::vector<ControllerRun>& runs, RunStatus status,
+                                 const std::string& reason) {
+  namespace fs = std::filesystem;
+  for (const ControllerRun& run : runs) {
+    const fs::path sub = fs::path(dir) / run.config.name;
+    fs::create_directories(sub);
+    write_file_atomically((sub / "trajectory.csv").string(), run.trajectory.csv());
+  }
+  nlohmann::json summary = run_summary(config, runs, status, reason);
+  write_file_atomically((fs::path(dir) / "summary.json").string(), summary.dump(2) + "\n");
+  return summary;
+}
+
+}  // namespace sdre

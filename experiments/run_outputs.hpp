@@ -1,0 +1,25 @@
+#pragma once
+// The files of a run directory: <name>/trajectory.csv per controller and summary.json, each
+// written atomically. summary.json records the resolved configuration, the library versions and
+// the git revision; timings live under "timing" keys so that comparisons can skip them.
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "experiments/experiment_runner.hpp"
+
+namespace sdre {
+
+// Creates `dir`; an existing non-empty directory is an error unless `force` (then the files of
+// this run are replaced). Throws std::invalid_argument naming the directory.
+void prepare_output_directory(const std::string& dir, bool force);
+
+nlohmann::json run_summary(const ExperimentConfig& config, const std::vector<ControllerRun>& runs,
+                           RunStatus status, const std::string& reason);
+
+// Writes every controller's trajectory and summary.json (atomically); returns the summary.
+nlohmann::json write_run_outputs(const std::string& dir, const ExperimentConfig& config,
+                                 const std::vector<ControllerRun>& runs, RunStatus status,
+                                 const std::string& reason);
+
+}  // namespace sdre
