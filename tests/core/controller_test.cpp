@@ -1,0 +1,131 @@
+#include "core/controller.hpp"
+
+#include <Eigen/Dense>
+#include <catch2/catch.hpp>
+
+#include "core/bilinear_model.hpp"
+#include "tests/support/test_arms.hpp"
+
+namespace {
+
+sdre::BilinearModel paper_model() {
+  const auto file = sdre::test::paper_arm_file(true);
+  const sdre::ArmModel arm(file.parameters);
+  return sdre::bilinear_approximation(arm, sdre::solve_operating_point(arm, file.operating_point));
+}
+
+// A double integrator whose input vanishes for x_1 > 1: there (A, B) is not stabilisable.
+class VanishingInputModel final : public sdre::SdlrModel {
+ public:
+  int state_size() const override { return 2; }
+  int input_size() const override { return 1; }
+  void state_matrix(const Eigen::Ref<const Eigen::VectorXd>&, Eigen::Ref<Eigen::MatrixXd> a) const override {
+    a << 0, 1, 0, 0;
+  }
+  void input_matrix(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::MatrixXd> b) const override {
+    b << 0, (x[0] > 1.0 ? 0.0 : 1.0 + 0.1 * x[0]);
+  }
+  void state_matrix_derivative(const Eigen::Ref<const Eigen::VectorXd>&, const Eigen::Ref<const Eigen::VectorXd>&,
+                               Eigen::Ref<Eigen::MatrixXd> da) const override {
+    da.setZero();
+  }
+  void input_matrix_derivative(const Eigen::Ref<const Eigen::VectorXd>&, const Eigen::Ref<const Eigen::VectorXd>& v,
+                               Eigen::Ref<Eigen::MatrixXd> db) const override {
+    db << 0, 0.1 * v[0];
+  }
+  std::vector<bool> state_dependence() const override { return {true, false}; }
+};
+
+}  // namespace
+
+TEST_CASE("controllers: SDRE at the origin is the LQR; u = −R⁻¹BᵀXx (eq. 6)", "[controller]") {
+  const sdre::BilinearModel model = paper_model();
+  const Eigen::MatrixXd q = 1e-3 * Eigen::MatrixXd::Identity(4, 4);
+  const Eigen::MatrixXd r = 10 * Eigen::MatrixXd::Identity(6, 6);
+  sdre::SdreController sdre_controller(model, q, r, "schur");
+  sdre::LqrController lqr(model, q, r, "schur");
+  sdre::ControlSample a, b;
+  const Eigen::Vector4d small(0.0, 0.0, 1e-3, 0.0);  // Δq = 0: B(x) = E
+  sdre_controller.compute(small, a);
+  lqr.compute(small, b);
+  CHECK((a.u - b.u).norm() < 1e-10 * b.u.norm());
+  CHECK(!a.fallback);
+
+  const Eigen::Vector4d x(0.05, -0.4, 0.3, -1.0);
+  sdre_controller.compute(x, a);
+  REQUIRE(a.status == sdre::RiccatiStatus::kSuccess);
+  const Eigen::MatrixXd b_x = model.B(x);
+  const Eigen::MatrixXd& xs = sdre_controller.X();
+  // X solves the SDRE at x (eq. 4), and u and V come from it.
+  const Eigen::MatrixXd residual = model.a().transpose() * xs + xs * model.a() -
+                                   xs * b_x * r.inverse() * b_x.transpose() * xs + q;
+  CHECK(residual.norm() < 1e-9 * xs.norm() * model.a().norm());
+  CHECK((a.u + r.inverse() * b_x.transpose() * xs * x).norm() < 1e-12 * (1 + a.u.norm()));
+  CHECK(a.lyapunov == Approx(x.dot(xs * x)).epsilon(1e-14));
+  // The LQR keeps its gain: u is linear in x.
+  lqr.compute(2 * x, b);
+  sdre::ControlSample c;
+  lqr.compute(x, c);
+  CHECK((b.u - 2 * c.u).norm() < 1e-12 * b.u.norm());
+}
+
+TEST_CASE("controllers: the failure policy where the SDRE has no solution", "[controller]") {
+  const VanishingInputModel model;
+  const Eigen::MatrixXd q = Eigen::MatrixXd::Identity(2, 2);
+  const Eigen::MatrixXd r = Eigen::MatrixXd::Identity(1, 1);
+  const Eigen::Vector2d good(0.5, 0.0), bad(1.5, 0.0);
+  for (const std::string backend : {"schur", "newton-kleinman"}) {
+    INFO(backend);
+    SECTION("hold the last good gain") {
+      sdre::SdreController controller(model, q, r, backend);
+      sdre::ControlSample first, second;
+      controller.compute(good, first);
+      REQUIRE(!first.fallback);
+      const Eigen::MatrixXd k_good = controller.K();
+      controller.compute(bad, second);
+      CHECK(second.fallback);
+      CHECK(second.status == sdre::RiccatiStatus::kNotStabilisable);
+      CHECK_THAT(second.detail, Catch::Contains("not stabilisable"));
+      CHECK((second.u + k_good * bad).norm() < 1e-14);
+    }
+    SECTION("use the LQR gain") {
+      sdre::SdreControllerSettings settings;
+      settings.on_failure = sdre::FailurePolicy::kLqrGain;
+      sdre::SdreController controller(model, q, r, backend, settings);
+      sdre::LqrController lqr(model, q, r, backend);
+      sdre::ControlSample first, second;
+      controller.compute(good, first);
+      controller.compute(bad, second);
+      CHECK(second.fallback);
+      CHECK((second.u + lqr.K() * bad).norm() < 1e-14);
+      CHECK(second.lyapunov == Approx(bad.dot(lqr.X() * bad)));
+    }
+  }
+}
+
+TEST_CASE("controllers: no gain at the origin is a setup error", "[controller][errors]") {
+  class Uncontrollable final : public sdre::SdlrModel {
+   public:
+    int state_size() const override { return 1; }
+    int input_size() const override { return 1; }
+    void state_matrix(const Eigen::Ref<const Eigen::VectorXd>&, Eigen::Ref<Eigen::MatrixXd> a) const override {
+      a << 1.0;
+    }
+    void input_matrix(const Eigen::Ref<const Eigen::VectorXd>&, Eigen::Ref<Eigen::MatrixXd> b) const override {
+      b << 0.0;
+    }
+    void state_matrix_derivative(const Eigen::Ref<const Eigen::VectorXd>&, const Eigen::Ref<const Eigen::VectorXd>&,
+                                 Eigen::Ref<Eigen::MatrixXd> d) const override {
+      d.setZero();
+    }
+    void input_matrix_derivative(const Eigen::Ref<const Eigen::VectorXd>&, const Eigen::Ref<const Eigen::VectorXd>&,
+                                 Eigen::Ref<Eigen::MatrixXd> d) const override {
+      d.setZero();
+    }
+    std::vector<bool> state_dependence() const override { return {false}; }
+  } model;
+  const Eigen::MatrixXd one = Eigen::MatrixXd::Identity(1, 1);
+  CHECK_THROWS_AS(sdre::LqrController(model, one, one, "schur"), sdre::ControllerSetupError);
+  CHECK_THROWS_WITH(sdre::SdreController(model, one, one, "schur"), Catch::Contains("not stabilisable"));
+  CHECK_THROWS_WITH(sdre::SdreController(model, one, one, "bogus"), Catch::Contains("schur"));
+}

@@ -1,0 +1,84 @@
+#include "core/plant.hpp"
+
+#include <catch2/catch.hpp>
+
+#include "tests/support/test_arms.hpp"
+
+namespace {
+struct PaperPlants {
+  sdre::ArmModel arm;
+  sdre::OperatingPoint op;
+  sdre::BilinearModel model;
+};
+PaperPlants paper() {
+  const auto file = sdre::test::paper_arm_file(true);
+  sdre::ArmModel arm(file.parameters);
+  sdre::OperatingPoint op = sdre::solve_operating_point(arm, file.operating_point);
+  sdre::BilinearModel model = sdre::bilinear_approximation(arm, op);
+  return {std::move(arm), std::move(op), std::move(model)};
+}
+}  // namespace
+
+TEST_CASE("plants: the operating point is a rest point of every plant", "[plant]") {
+  const PaperPlants p = paper();
+  const sdre::NonlinearArmPlant nonlinear(p.arm, p.op);
+  const sdre::BilinearPlant bilinear(p.model);
+  const sdre::BilinearPlant linear(p.model, true);
+  const Eigen::VectorXd x = Eigen::VectorXd::Zero(4), u = Eigen::VectorXd::Zero(6);
+  Eigen::VectorXd xdot(4);
+  for (const sdre::Plant* plant : {static_cast<const sdre::Plant*>(&nonlinear),
+                                   static_cast<const sdre::Plant*>(&bilinear),
+                                   static_cast<const sdre::Plant*>(&linear)}) {
+    plant->rhs(x, u, xdot);
+    CHECK(xdot.norm() < 1e-9);
+  }
+  CHECK(nonlinear.name() == "nonlinear");
+  CHECK(linear.name() == "linear");
+}
+
+TEST_CASE("plants: bilinear rhs is eq. (37) and its Jacobian is exact", "[plant]") {
+  const PaperPlants p = paper();
+  const sdre::BilinearPlant bilinear(p.model);
+  const sdre::BilinearPlant linear(p.model, true);
+  const Eigen::Vector4d x(0.1, -0.6, 1.0, -2.0);
+  Eigen::VectorXd u(6);
+  u << 0.01, -0.02, 0.03, 0.0, -0.01, 0.02;
+  Eigen::VectorXd xdot(4);
+  bilinear.rhs(x, u, xdot);
+  CHECK((xdot - (p.model.a() * x + p.model.B(x) * u)).norm() < 1e-9);
+  linear.rhs(x, u, xdot);
+  CHECK((xdot - (p.model.a() * x + p.model.e() * u)).norm() < 1e-9);
+  Eigen::MatrixXd j(4, 4), fd(4, 4);
+  const double h = 1e-6;
+  for (const sdre::BilinearPlant* plant : {&bilinear, &linear}) {
+    plant->jacobian(x, u, j);
+    Eigen::VectorXd plus(4), minus(4);
+    for (int i = 0; i < 4; ++i) {
+      plant->rhs(x + h * Eigen::Vector4d::Unit(i), u, plus);
+      plant->rhs(x - h * Eigen::Vector4d::Unit(i), u, minus);
+      fd.col(i) = (plus - minus) / (2 * h);
+    }
+    CHECK((j - fd).norm() < 1e-6 * j.norm());
+  }
+}
+
+TEST_CASE("plants: the nonlinear arm's switching functions are the tendon kinks", "[plant]") {
+  const PaperPlants p = paper();
+  const sdre::NonlinearArmPlant plant(p.arm, p.op);
+  const auto& kinks = p.arm.nst().kinks();
+  REQUIRE(plant.switching_count() == 6 * static_cast<int>(kinks.size()));
+  const Eigen::Vector4d x(0.0, -1.5, 0.0, 0.0);
+  const Eigen::VectorXd u = Eigen::VectorXd::Zero(6);
+  Eigen::VectorXd g(plant.switching_count());
+  plant.switching(x, u, g);
+  const auto tendons = p.arm.tendon_state(p.op.q + x.head(2), p.op.theta + u);
+  for (int i = 0; i < 6; ++i) {
+    for (std::size_t k = 0; k < kinks.size(); ++k) {
+      CHECK(g[i * static_cast<int>(kinks.size()) + static_cast<int>(k)] ==
+            Approx(tendons.elongation[i] - kinks[k]).margin(1e-15));
+    }
+  }
+  // With Δq2 = −1.5 rad the tendons on the second joint are slack or beyond the fit.
+  CHECK((g.array() < 0).any());
+  CHECK((g.array() > 0).any());
+}
