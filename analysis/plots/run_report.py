@@ -41,6 +41,10 @@ class ReportError(Exception):
     """An expected input error: reported as one line, no traceback."""
 
 
+class EnvironmentError_(Exception):
+    """numpy or matplotlib missing under this interpreter."""
+
+
 # --------------------------------------------------------------------------------------------
 # Input
 # --------------------------------------------------------------------------------------------
@@ -250,9 +254,10 @@ class Figures:
         _style()
 
     def save(self, fig, stem, title, caption):
-        fig.savefig(os.path.join(self.out_dir, stem + ".svg"), metadata={"Date": None})
+        options = {"bbox_inches": "tight", "pad_inches": 0.05}
+        fig.savefig(os.path.join(self.out_dir, stem + ".svg"), metadata={"Date": None}, **options)
         buffer = io.BytesIO()
-        fig.savefig(buffer, format="png", metadata={"Software": None})
+        fig.savefig(buffer, format="png", metadata={"Software": None}, **options)
         png = buffer.getvalue()
         with open(os.path.join(self.out_dir, stem + ".png"), "wb") as f:
             f.write(png)
@@ -360,7 +365,7 @@ def draw_lyapunov_derivative(figs, controllers, trajs):
             ax.set_title(c["name"])
             ax.set_xlim(lo, hi)
             ax.set_xlabel("time t [s]")
-            ax.set_ylabel(r"$\dot V$  [1/s]")
+            ax.set_ylabel("rate of V [(unit of V)/s]")
             ax.legend(loc="best")
         fig.tight_layout()
         what = "xᵀΔX(x)x" if any("xDx" in tr for _, _, tr in chosen) else "V̇"
@@ -393,22 +398,34 @@ def draw_lambda_max(figs, controllers, trajs):
 def draw_per_controller(figs, controllers, trajs, family, stem, title, ylabel, scale, symbol,
                         caption, extra=None):
     fig, axes = _panel_grid(figs.plt, len(controllers))
-    handles = {}
+    tendons, references = {}, {}
     for ax, c, tr in zip(axes, controllers, trajs):
         for j in range(tr["m"]):
             (h,) = ax.plot(tr["t"], scale * tr[family][:, j], label=rf"${symbol}_{{{j + 1}}}$",
                            **_tendon_line(j))
-            handles.setdefault(h.get_label(), h)
+            tendons.setdefault(h.get_label(), h)
         if extra:
             for h in extra(ax):
-                handles.setdefault(h.get_label(), h)
+                references.setdefault(h.get_label(), h)
         ax.set_title(c["name"])
         ax.set_xlabel("time t [s]")
         ax.set_ylabel(ylabel)
-    ncol = min(len(handles), 8)
-    fig.legend(list(handles.values()), list(handles.keys()), loc="upper center", ncol=ncol,
-               frameon=False, bbox_to_anchor=(0.5, 1.0))
-    fig.tight_layout(rect=(0, 0, 1, 1 - 0.35 / fig.get_figheight()))
+    # Shared legends above the panels (the tendons are the same in every panel), in rows of at
+    # most 8 entries: the tendons first, then the reference lines.
+    per_row = 8
+    items = list(tendons.items())
+    rows = [items[k:k + per_row] for k in range(0, len(items), per_row)]
+    if references:
+        if rows and len(rows[-1]) + len(references) <= per_row:
+            rows[-1] = rows[-1] + list(references.items())
+        else:
+            rows.append(list(references.items()))
+    row_height = 0.27 / fig.get_figheight()
+    for r, row in enumerate(rows):
+        fig.legend([h for _, h in row], [label for label, _ in row], loc="upper center",
+                   ncol=len(row), frameon=False, bbox_to_anchor=(0.5, 1.0 - r * row_height),
+                   borderaxespad=0.2, handlelength=1.8, columnspacing=1.2)
+    fig.tight_layout(rect=(0, 0, 1, 1 - (0.08 / fig.get_figheight() + row_height * len(rows))))
     figs.save(fig, stem, title, caption)
 
 
@@ -433,6 +450,47 @@ def draw_elongations(figs, summary, controllers, trajs):
                         f"Elongations l_i of all tendons, one panel per controller, with the slack "
                         f"line l = 0 below which a tendon carries no tension{rng} (the analogue "
                         f"of the paper's fig. 10).", extra)
+
+
+def draw_solve_time(figs, controllers, trajs):
+    import numpy as np
+    fig, ax = figs.plt.subplots(figsize=(6.2, 3.4))
+    shown, no_solve, fallbacks = [], [], 0
+    for i, (c, tr) in enumerate(zip(controllers, trajs)):
+        us = tr["solve_us"]
+        positive = np.isfinite(us) & (us > 0)
+        if not positive.any():
+            no_solve.append(c["name"])
+            continue
+        median = float(np.median(us[positive]))
+        ax.plot(tr["t"], np.where(positive, us, np.nan), color=_controller_line(i)["color"],
+                linewidth=0.7, alpha=0.85, label=f"{c['name']} (median {median:.3g} µs)")
+        shown.append(us[positive])
+        fb = tr["fallback"] > 0.5
+        if fb.any():
+            fallbacks += int(fb.sum())
+            ax.plot(tr["t"][fb], np.where(positive[fb], us[fb], median), "x", color="black",
+                    markersize=7, markeredgewidth=1.5, zorder=5,
+                    label=f"{c['name']}: fallback gain ({int(fb.sum())} samples)")
+    decades = _log_decades(shown)
+    # Solve times are heavy-tailed: a log axis when they spread over a decade, else linear from 0.
+    log = decades is not None and decades >= 1.0
+    if log:
+        ax.set_yscale("log")
+    elif shown:
+        ax.set_ylim(bottom=0.0)
+    for name in no_solve:
+        ax.plot([], [], " ", label=f"{name}: no per-sample solve (0 µs)")
+    ax.set_xlabel("time t [s]")
+    ax.set_ylabel("Riccati solve time [µs]")
+    ax.set_title("Per-sample Riccati solve time")
+    ax.legend(loc="best")
+    fig.tight_layout()
+    axis = "a logarithmic" if log else "a linear"
+    fb_text = ", crosses mark the samples that used a fallback gain" if fallbacks else ""
+    figs.save(fig, "solve_time", "Riccati solve time",
+              f"Wall-clock time of the Riccati solve at every sample on {axis} axis{fb_text} "
+              f"(no counterpart figure in the paper).")
 
 
 # --------------------------------------------------------------------------------------------
@@ -670,48 +728,6 @@ def make_report(run_dir):
     draw_solve_time(figs, controllers, trajs)
     draw_lambda_max(figs, controllers, trajs)
     return write_html(run_dir, summary, controllers, trajs, figs.items)
-
-
-def draw_solve_time(figs, controllers, trajs):
-    import numpy as np
-    fig, ax = figs.plt.subplots(figsize=(6.2, 3.4))
-    positive_any = False
-    notes = []
-    fallback_labelled = False
-    for i, (c, tr) in enumerate(zip(controllers, trajs)):
-        us = tr["solve_us"]
-        positive = np.isfinite(us) & (us > 0)
-        style = _controller_line(i)
-        if not positive.any():
-            notes.append(c["name"])
-            continue
-        positive_any = True
-        median = float(np.median(us[positive]))
-        ax.plot(tr["t"], np.where(positive, us, np.nan), color=style["color"], linewidth=0.7,
-                alpha=0.85, label=f"{c['name']} (median {median:.3g} µs)")
-        fb = tr["fallback"] > 0.5
-        if fb.any():
-            ax.plot(tr["t"][fb], np.where(positive[fb], us[fb], median), "x",
-                    color=style["color"], markersize=5,
-                    label=f"{c['name']}: fallback gain ({int(fb.sum())} samples)")
-            fallback_labelled = True
-    if positive_any:
-        ax.set_yscale("log")
-    for name in notes:
-        ax.plot([], [], " ", label=f"{name}: no per-sample solve (0 µs)")
-    ax.set_xlabel("time t [s]")
-    ax.set_ylabel("Riccati solve time [µs]")
-    ax.set_title("Per-sample Riccati solve time")
-    ax.legend(loc="best")
-    fig.tight_layout()
-    fb_text = ", crosses mark samples that used a fallback gain" if fallback_labelled else ""
-    figs.save(fig, "solve_time", "Riccati solve time",
-              f"Wall-clock time of the Riccati solve at every sample on a logarithmic axis"
-              f"{fb_text} (no counterpart figure in the paper).")
-
-
-class EnvironmentError_(Exception):
-    """numpy or matplotlib missing under this interpreter."""
 
 
 def main(argv):

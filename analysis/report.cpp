@@ -1,0 +1,138 @@
+#include "analysis/report.hpp"
+
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <vector>
+
+extern char** environ;
+
+namespace sdre {
+
+namespace {
+
+struct ProcessResult {
+  bool started = false;
+  int exit_code = -1;   // -1 unless the process exited normally
+  int signal = 0;       // the signal that ended it, if any
+  std::string stderr_text;
+  std::string error;    // why it could not be started
+};
+
+// Runs argv[0] (an absolute path) with stdin and stdout on /dev/null, collecting stderr.
+ProcessResult run_capturing_stderr(const std::vector<std::string>& args) {
+  ProcessResult result;
+  int pipe_fds[2];
+  if (pipe2(pipe_fds, O_CLOEXEC) != 0) {
+    result.error = std::string("pipe: ") + std::strerror(errno);
+    return result;
+  }
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_adddup2(&actions, pipe_fds[1], STDERR_FILENO);
+
+  std::vector<char*> argv;
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  const int rc = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  close(pipe_fds[1]);
+  if (rc != 0) {
+    close(pipe_fds[0]);
+    result.error = "cannot run " + args[0] + ": " + std::strerror(rc);
+    return result;
+  }
+  result.started = true;
+
+  std::array<char, 4096> buffer{};
+  for (;;) {
+    const ssize_t n = read(pipe_fds[0], buffer.data(), buffer.size());
+    if (n > 0) {
+      result.stderr_text.append(buffer.data(), static_cast<std::size_t>(n));
+    } else if (n == 0 || errno != EINTR) {
+      break;
+    }
+  }
+  close(pipe_fds[0]);
+
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (WIFEXITED(status)) result.exit_code = WEXITSTATUS(status);
+  if (WIFSIGNALED(status)) result.signal = WTERMSIG(status);
+  return result;
+}
+
+std::string trimmed(std::string text) {
+  while (!text.empty() && (text.back() == '\n' || text.back() == '\r' || text.back() == ' '))
+    text.pop_back();
+  return text;
+}
+
+}  // namespace
+
+std::string run_report_script() {
+  return (std::filesystem::path(SDRE_SOURCE_DIR) / "analysis" / "plots" / "run_report.py")
+      .string();
+}
+
+ReportResult write_run_report(const std::string& run_dir) {
+  ReportResult report;
+  const std::string script = run_report_script();
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(script, ec)) {
+    report.message = "report: the plotting script " + script + " is missing";
+    return report;
+  }
+  const ProcessResult run = run_capturing_stderr({SDRE_SYSTEM_PYTHON, script, run_dir});
+  report.message = trimmed(run.stderr_text);
+  if (!run.started) {
+    report.message = "report: " + run.error;
+    return report;
+  }
+  if (run.exit_code != 0) {
+    if (report.message.empty()) {
+      report.message = run.signal != 0
+                           ? "report: " + script + " was killed by signal " +
+                                 std::to_string(run.signal)
+                           : "report: " + script + " exited with code " +
+                                 std::to_string(run.exit_code);
+    }
+    return report;
+  }
+  const std::filesystem::path html = std::filesystem::path(run_dir) / "report.html";
+  if (!std::filesystem::is_regular_file(html, ec)) {
+    report.message = "report: " + script + " succeeded but wrote no " + html.string();
+    return report;
+  }
+  report.ok = true;
+  report.html_path = html.string();
+  return report;
+}
+
+std::string html_escape(const std::string& text) {
+  std::string out;
+  out.reserve(text.size());
+  for (const char c : text) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      case '\'': out += "&#39;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+}  // namespace sdre
