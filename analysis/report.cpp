@@ -19,10 +19,10 @@ namespace {
 
 struct ProcessResult {
   bool started = false;
-  int exit_code = -1;   // -1 unless the process exited normally
-  int signal = 0;       // the signal that ended it, if any
+  int exit_code = -1;  // -1 unless the process exited normally
+  int signal = 0;      // the signal that ended it, if any
   std::string stderr_text;
-  std::string error;    // why it could not be started
+  std::string error;  // why it could not be started
 };
 
 // Runs argv[0] (an absolute path) with stdin and stdout on /dev/null, collecting stderr.
@@ -81,8 +81,7 @@ std::string trimmed(std::string text) {
 }  // namespace
 
 std::string run_report_script() {
-  return (std::filesystem::path(SDRE_SOURCE_DIR) / "analysis" / "plots" / "run_report.py")
-      .string();
+  return (std::filesystem::path(SDRE_SOURCE_DIR) / "analysis" / "plots" / "run_report.py").string();
 }
 
 ReportResult write_run_report(const std::string& run_dir) {
@@ -101,11 +100,10 @@ ReportResult write_run_report(const std::string& run_dir) {
   }
   if (run.exit_code != 0) {
     if (report.message.empty()) {
-      report.message = run.signal != 0
-                           ? "report: " + script + " was killed by signal " +
-                                 std::to_string(run.signal)
-                           : "report: " + script + " exited with code " +
-                                 std::to_string(run.exit_code);
+      report.message =
+          run.signal != 0
+              ? "report: " + script + " was killed by signal " + std::to_string(run.signal)
+              : "report: " + script + " exited with code " + std::to_string(run.exit_code);
     }
     return report;
   }
@@ -124,12 +122,23 @@ std::string html_escape(const std::string& text) {
   out.reserve(text.size());
   for (const char c : text) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&#39;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      case '\'':
+        out += "&#39;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;

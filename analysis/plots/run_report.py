@@ -223,8 +223,8 @@ def _window(t, lo, hi):
 def _settling_label(controller):
     ts = (controller.get("metrics") or {}).get("settling_time_s")
     if isinstance(ts, (int, float)) and not isinstance(ts, bool) and ts >= 0:
-        return f"{controller['name']} (settles at {ts:.3g} s)"
-    return f"{controller['name']} (not settled)"
+        return f"{controller['name']}: settles at {ts:.3g} s"
+    return f"{controller['name']}: not settled"
 
 
 def _panel_grid(plt, k, height_per_row=2.7, width=7.4):
@@ -390,9 +390,8 @@ def draw_lambda_max(figs, controllers, trajs):
     ax.legend(loc="best")
     fig.tight_layout()
     figs.save(fig, "lambda_max", "lambda_max",
-              "The trajectory column lambda_max as recorded by the run (a largest eigenvalue, "
-              "e.g. of ΔX(x), where the condition of theorem 2.1 asks for a negative value); "
-              "no counterpart figure in the paper.")
+              "The trajectory column lambda_max over the run, as recorded by it, for every "
+              "controller that wrote it (no counterpart figure in the paper).")
 
 
 def draw_per_controller(figs, controllers, trajs, family, stem, title, ylabel, scale, symbol,
@@ -443,8 +442,8 @@ def draw_elongations(figs, summary, controllers, trajs):
                                  linewidth=0, label="NST fitted range"))
         return hs
 
-    rng = (f"; the grey band is the range the NST tension curve was fitted on "
-           f"({1e3 * fitted[0]:.3g}–{1e3 * fitted[1]:.3g} mm)") if valid_range else ""
+    rng = (f", and the grey band of {1e3 * fitted[0]:.3g}–{1e3 * fitted[1]:.3g} mm on which "
+           f"the NST tension curve was fitted") if valid_range else ""
     draw_per_controller(figs, controllers, trajs, "l", "tendon_elongations", "Tendon elongations",
                         "elongation l [mm]", 1e3, "l",
                         f"Elongations l_i of all tendons, one panel per controller, with the slack "
@@ -717,7 +716,7 @@ def make_report(run_dir):
     draw_lyapunov_derivative(figs, controllers, trajs)
     draw_elongations(figs, summary, controllers, trajs)
     draw_per_controller(figs, controllers, trajs, "tension", "tendon_tensions", "Tendon tensions",
-                        "tension f [N]", 1.0, "f",
+                        r"tension $f_t$ [N]", 1.0, "f",
                         "Tensions f_t(l_i) of all tendons, one panel per controller (no "
                         "counterpart figure in the paper).")
     draw_per_controller(figs, controllers, trajs, "u", "motor_inputs", "Motor inputs",

@@ -52,11 +52,11 @@ std::string trajectory_csv(double damping, double omega, bool extra_columns) {
     }
     for (int i = 0; i < kTendons; ++i) csv << ',' << l[i];
     for (int i = 0; i < kTendons; ++i) csv << ',' << (l[i] > 0 ? 2080.0 * l[i] : 0.0);
-    const double v = 3.0 * (dq[0] * dq[0] + dq[1] * dq[1]) + 0.01 * (dqdot[0] * dqdot[0] +
-                                                                     dqdot[1] * dqdot[1]);
+    const double v =
+        3.0 * (dq[0] * dq[0] + dq[1] * dq[1]) + 0.01 * (dqdot[0] * dqdot[0] + dqdot[1] * dqdot[1]);
     csv << ',' << v << ',' << 40.0 + (k % 7) << ',' << (k == 50 ? 1 : 0);
-    if (extra_columns) csv << ',' << -2.0 * damping * omega * v << ',' << -2.1 * damping * omega * v
-                           << ",42";
+    if (extra_columns)
+      csv << ',' << -2.0 * damping * omega * v << ',' << -2.1 * damping * omega * v << ",42";
     csv << '\n';
   }
   return csv.str();
@@ -81,7 +81,8 @@ std::string summary_json(const std::string& status, const std::string& reason) {
                               "duration": 0.995, "sample_time": 0.005},
                  "plant": {"model": "nonlinear"}, "nst": {"fitted_range": [0.0, 0.012]}},
   "versions": {"sdre": "0.1.0", "eigen": "3.4.0"}, "git_revision": "0123456789ab",
-  "controllers": [)" + controller_json("SDRE", "sdre", "0.61") + ", " +
+  "controllers": [)" +
+         controller_json("SDRE", "sdre", "0.61") + ", " +
          controller_json("LQR<ref>", "lqr", "null") + "]}";
 }
 
@@ -137,16 +138,14 @@ TEST_CASE("write_run_report draws every figure into a self-contained report.html
   CHECK_THAT(html, Catch::Contains("some_future_column"));  // listed as not drawn, not an error
 }
 
-TEST_CASE("write_run_report: a run that did not complete gets a prominent warning",
-          "[report]") {
+TEST_CASE("write_run_report: a run that did not complete gets a prominent warning", "[report]") {
   sdre::test::TempDir dir;
   write_run(dir, "interrupted", "stopped by SIGINT at t = 0.4 s");
   const sdre::ReportResult result = sdre::write_run_report(dir.path());
   INFO(result.message);
   REQUIRE(result.ok);
   const std::string html = read_text(result.html_path);
-  CHECK_THAT(html, Catch::Contains("class=\"status bad\"") &&
-                       Catch::Contains("interrupted") &&
+  CHECK_THAT(html, Catch::Contains("class=\"status bad\"") && Catch::Contains("interrupted") &&
                        Catch::Contains("stopped by SIGINT at t = 0.4 s"));
 }
 
@@ -170,8 +169,7 @@ TEST_CASE("write_run_report: garbled inputs are statuses naming the file and wha
     const sdre::ReportResult result = sdre::write_run_report(dir.path());
     CHECK_FALSE(result.ok);
     CHECK_THAT(result.message, Catch::Contains("LQR<ref>/trajectory.csv") &&
-                                   Catch::Contains("missing columns") &&
-                                   Catch::Contains("dq_1"));
+                                   Catch::Contains("missing columns") && Catch::Contains("dq_1"));
     CHECK_THAT(result.message, !Catch::Contains("Traceback"));
   }
   SECTION("a trajectory with a truncated row") {
@@ -187,22 +185,21 @@ TEST_CASE("write_run_report: garbled inputs are statuses naming the file and wha
     std::filesystem::remove(dir.path("SDRE/trajectory.csv"));
     const sdre::ReportResult result = sdre::write_run_report(dir.path());
     CHECK_FALSE(result.ok);
-    CHECK_THAT(result.message, Catch::Contains("SDRE/trajectory.csv") &&
-                                   Catch::Contains("not found"));
+    CHECK_THAT(result.message,
+               Catch::Contains("SDRE/trajectory.csv") && Catch::Contains("not found"));
   }
   SECTION("a summary.json that is not JSON") {
     dir.write("summary.json", "{\"status\": \"complete\", ");
     const sdre::ReportResult result = sdre::write_run_report(dir.path());
     CHECK_FALSE(result.ok);
-    CHECK_THAT(result.message, Catch::Contains("summary.json") &&
-                                   Catch::Contains("not valid JSON"));
+    CHECK_THAT(result.message,
+               Catch::Contains("summary.json") && Catch::Contains("not valid JSON"));
   }
   SECTION("a summary.json without controllers") {
     dir.write("summary.json", R"({"status": "complete", "controllers": []})");
     const sdre::ReportResult result = sdre::write_run_report(dir.path());
     CHECK_FALSE(result.ok);
-    CHECK_THAT(result.message, Catch::Contains("summary.json") &&
-                                   Catch::Contains("'controllers'"));
+    CHECK_THAT(result.message, Catch::Contains("summary.json") && Catch::Contains("'controllers'"));
   }
 }
 
