@@ -137,9 +137,10 @@ def load_trajectory(path, controller):
     duplicates = sorted({h for h in header if header.count(h) > 1})
     if duplicates:
         raise ReportError(f"{path}: duplicate columns {', '.join(duplicates)}; {expected}")
-    missing = [s for s in REQUIRED_SCALARS if s not in header]
     families = {fam: _family_columns(header, fam, path) for fam in JOINT_FAMILIES + TENDON_FAMILIES}
+    missing = ["t"] if "t" not in header else []  # in the order of the expected header
     missing += [f"{fam}_1" for fam, cols in families.items() if not cols]
+    missing += [s for s in REQUIRED_SCALARS[1:] if s not in header]
     if missing:
         raise ReportError(f"{path}: missing columns {', '.join(missing)}; {expected}")
     n, m = len(families["dq"]), len(families["u"])
