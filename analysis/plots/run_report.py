@@ -255,7 +255,11 @@ class Figures:
         _style()
 
     def save(self, fig, stem, title, caption):
-        options = {"bbox_inches": "tight", "pad_inches": 0.05}
+        # The tight bounding box (shared legends included) computed once for both formats:
+        # bbox_inches="tight" would draw every figure twice per format.
+        renderer = fig.canvas.get_renderer()
+        box = fig.get_tightbbox(renderer).padded(0.05)
+        options = {"bbox_inches": box}
         fig.savefig(os.path.join(self.out_dir, stem + ".svg"), metadata={"Date": None}, **options)
         buffer = io.BytesIO()
         fig.savefig(buffer, format="png", metadata={"Software": None}, **options)
