@@ -14,15 +14,18 @@ configure: deps
 	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release $(CMAKE_FLAGS) > /dev/null
 
 build: configure
-	@cmake --build $(BUILD) -j $(JOBS)
+	@cmake --build $(BUILD) -j $(JOBS) -- --no-print-directory
 
 test: build
 	@cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
+OUT ?= out
+
 demo: build
-	@$(BUILD)/bin/sdre model data/arms/nakayama2015.yaml
-	@echo
 	@$(BUILD)/bin/sdre model data/arms/nakayama2015-printed.yaml
+	@echo
+	@echo "== Nakayama (2015) section 5: SDRE vs LQR on the nonlinear arm"
+	@$(BUILD)/bin/sdre run experiments/nakayama2015/paper.yaml --out $(OUT)/nakayama2015/paper --force
 
 bench: build
 	@for b in $(BUILD)/benchmarks/*_bench; do echo "== $$b"; $$b; done

@@ -10,6 +10,7 @@
 
 #include "experiments/cli/commands.hpp"
 #include "experiments/experiment_runner.hpp"
+#include "analysis/report.hpp"
 #include "experiments/run_outputs.hpp"
 
 namespace sdre::cli {
@@ -24,6 +25,7 @@ struct RunCommandOptions {
   std::string out;
   bool force = false;
   bool quiet = false;
+  bool no_report = false;
 };
 
 void run(const RunCommandOptions& options) {
@@ -57,6 +59,13 @@ void run(const RunCommandOptions& options) {
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
   write_run_outputs(options.out, config, runs, status, reason);
+  // The data is on disk; a report that cannot be drawn is a warning, not a failed run.
+  std::string report_line;
+  if (!options.no_report) {
+    const ReportResult report = write_run_report(options.out);
+    report_line = report.ok ? "report:  " + report.html_path
+                            : "report:  not written: " + report.message;
+  }
 
   if (!options.quiet) {
     for (const ControllerRun& r : runs) {
@@ -73,6 +82,7 @@ void run(const RunCommandOptions& options) {
       std::cout << "\n";
     }
     std::cout << "results: " << options.out << "/summary.json\n";
+    if (!report_line.empty()) std::cout << report_line << "\n";
   }
   if (status != RunStatus::kComplete)
     throw CommandFailure("run " + to_string(status) + ": " + reason);
@@ -88,6 +98,7 @@ void add_run_command(CLI::App& app) {
   cmd->add_option("--out", options->out, "Output directory")->required();
   cmd->add_flag("--force", options->force, "Overwrite the results in an existing output directory");
   cmd->add_flag("--quiet", options->quiet, "No progress or summary on the terminal");
+  cmd->add_flag("--no-report", options->no_report, "Write the data only, no figures or report.html");
   cmd->callback([options] { run(*options); });
 }
 
