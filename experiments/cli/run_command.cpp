@@ -8,9 +8,9 @@
 #include <iostream>
 #include <memory>
 
+#include "analysis/report.hpp"
 #include "experiments/cli/commands.hpp"
 #include "experiments/experiment_runner.hpp"
-#include "analysis/report.hpp"
 #include "experiments/run_outputs.hpp"
 
 namespace sdre::cli {
@@ -63,8 +63,8 @@ void run(const RunCommandOptions& options) {
   std::string report_line;
   if (!options.no_report) {
     const ReportResult report = write_run_report(options.out);
-    report_line = report.ok ? "report:  " + report.html_path
-                            : "report:  not written: " + report.message;
+    report_line =
+        report.ok ? "report:  " + report.html_path : "report:  not written: " + report.message;
   }
 
   if (!options.quiet) {
@@ -98,7 +98,8 @@ void add_run_command(CLI::App& app) {
   cmd->add_option("--out", options->out, "Output directory")->required();
   cmd->add_flag("--force", options->force, "Overwrite the results in an existing output directory");
   cmd->add_flag("--quiet", options->quiet, "No progress or summary on the terminal");
-  cmd->add_flag("--no-report", options->no_report, "Write the data only, no figures or report.html");
+  cmd->add_flag("--no-report", options->no_report,
+                "Write the data only, no figures or report.html");
   cmd->callback([options] { run(*options); });
 }
 

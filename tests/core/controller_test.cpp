@@ -19,17 +19,21 @@ class VanishingInputModel final : public sdre::SdlrModel {
  public:
   int state_size() const override { return 2; }
   int input_size() const override { return 1; }
-  void state_matrix(const Eigen::Ref<const Eigen::VectorXd>&, Eigen::Ref<Eigen::MatrixXd> a) const override {
+  void state_matrix(const Eigen::Ref<const Eigen::VectorXd>&,
+                    Eigen::Ref<Eigen::MatrixXd> a) const override {
     a << 0, 1, 0, 0;
   }
-  void input_matrix(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::MatrixXd> b) const override {
+  void input_matrix(const Eigen::Ref<const Eigen::VectorXd>& x,
+                    Eigen::Ref<Eigen::MatrixXd> b) const override {
     b << 0, (x[0] > 1.0 ? 0.0 : 1.0 + 0.1 * x[0]);
   }
-  void state_matrix_derivative(const Eigen::Ref<const Eigen::VectorXd>&, const Eigen::Ref<const Eigen::VectorXd>&,
+  void state_matrix_derivative(const Eigen::Ref<const Eigen::VectorXd>&,
+                               const Eigen::Ref<const Eigen::VectorXd>&,
                                Eigen::Ref<Eigen::MatrixXd> da) const override {
     da.setZero();
   }
-  void input_matrix_derivative(const Eigen::Ref<const Eigen::VectorXd>&, const Eigen::Ref<const Eigen::VectorXd>& v,
+  void input_matrix_derivative(const Eigen::Ref<const Eigen::VectorXd>&,
+                               const Eigen::Ref<const Eigen::VectorXd>& v,
                                Eigen::Ref<Eigen::MatrixXd> db) const override {
     db << 0, 0.1 * v[0];
   }
@@ -108,17 +112,21 @@ TEST_CASE("controllers: no gain at the origin is a setup error", "[controller][e
    public:
     int state_size() const override { return 1; }
     int input_size() const override { return 1; }
-    void state_matrix(const Eigen::Ref<const Eigen::VectorXd>&, Eigen::Ref<Eigen::MatrixXd> a) const override {
+    void state_matrix(const Eigen::Ref<const Eigen::VectorXd>&,
+                      Eigen::Ref<Eigen::MatrixXd> a) const override {
       a << 1.0;
     }
-    void input_matrix(const Eigen::Ref<const Eigen::VectorXd>&, Eigen::Ref<Eigen::MatrixXd> b) const override {
+    void input_matrix(const Eigen::Ref<const Eigen::VectorXd>&,
+                      Eigen::Ref<Eigen::MatrixXd> b) const override {
       b << 0.0;
     }
-    void state_matrix_derivative(const Eigen::Ref<const Eigen::VectorXd>&, const Eigen::Ref<const Eigen::VectorXd>&,
+    void state_matrix_derivative(const Eigen::Ref<const Eigen::VectorXd>&,
+                                 const Eigen::Ref<const Eigen::VectorXd>&,
                                  Eigen::Ref<Eigen::MatrixXd> d) const override {
       d.setZero();
     }
-    void input_matrix_derivative(const Eigen::Ref<const Eigen::VectorXd>&, const Eigen::Ref<const Eigen::VectorXd>&,
+    void input_matrix_derivative(const Eigen::Ref<const Eigen::VectorXd>&,
+                                 const Eigen::Ref<const Eigen::VectorXd>&,
                                  Eigen::Ref<Eigen::MatrixXd> d) const override {
       d.setZero();
     }
@@ -126,6 +134,7 @@ TEST_CASE("controllers: no gain at the origin is a setup error", "[controller][e
   } model;
   const Eigen::MatrixXd one = Eigen::MatrixXd::Identity(1, 1);
   CHECK_THROWS_AS(sdre::LqrController(model, one, one, "schur"), sdre::ControllerSetupError);
-  CHECK_THROWS_WITH(sdre::SdreController(model, one, one, "schur"), Catch::Contains("not stabilisable"));
+  CHECK_THROWS_WITH(sdre::SdreController(model, one, one, "schur"),
+                    Catch::Contains("not stabilisable"));
   CHECK_THROWS_WITH(sdre::SdreController(model, one, one, "bogus"), Catch::Contains("schur"));
 }

@@ -26,9 +26,9 @@ TEST_CASE("plants: the operating point is a rest point of every plant", "[plant]
   const sdre::BilinearPlant linear(p.model, true);
   const Eigen::VectorXd x = Eigen::VectorXd::Zero(4), u = Eigen::VectorXd::Zero(6);
   Eigen::VectorXd xdot(4);
-  for (const sdre::Plant* plant : {static_cast<const sdre::Plant*>(&nonlinear),
-                                   static_cast<const sdre::Plant*>(&bilinear),
-                                   static_cast<const sdre::Plant*>(&linear)}) {
+  for (const sdre::Plant* plant :
+       {static_cast<const sdre::Plant*>(&nonlinear), static_cast<const sdre::Plant*>(&bilinear),
+        static_cast<const sdre::Plant*>(&linear)}) {
     plant->rhs(x, u, xdot);
     CHECK(xdot.norm() < 1e-9);
   }

@@ -1,0 +1,134 @@
+#include "experiments/experiment_runner.hpp"
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "core/controller.hpp"
+#include "tests/support/temp_files.hpp"
+#include "tests/support/test_arms.hpp"
+
+namespace {
+
+// The paper's scenario on a chosen plant, written to a temporary experiment file.
+std::string experiment_text(const std::string& plant, const std::string& duration = "1.0",
+                            const std::string& controllers =
+                                "  - {name: SDRE, kind: sdre, backend: schur, Q: 0.001, R: 10}\n"
+                                "  - {name: LQR, kind: lqr, backend: schur, Q: 0.001, R: 10}\n") {
+  return "arm: " + sdre::test::source_path("data/arms/nakayama2015-printed.yaml") +
+         "\nscenario: {q_target_deg: [-45, 90], q_initial_deg: [-45, 0], duration: " + duration +
+         ", sample_time: 0.001}\nplant: {model: " + plant +
+         ", rtol: 1.0e-10, atol: 1.0e-12}\ncontrollers:\n" + controllers;
+}
+
+// Fails (NaN) once joint 2 has come back within 30 degrees of the target.
+class PoisonedPlant final : public sdre::Plant {
+ public:
+  explicit PoisonedPlant(std::unique_ptr<sdre::Plant> inner) : inner_(std::move(inner)) {}
+  std::string name() const override { return "poisoned"; }
+  int state_size() const override { return inner_->state_size(); }
+  int input_size() const override { return inner_->input_size(); }
+  void rhs(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& u,
+           Eigen::Ref<Eigen::VectorXd> xdot) const override {
+    inner_->rhs(x, u, xdot);
+    if (x[1] > -0.5) xdot.setConstant(std::numeric_limits<double>::quiet_NaN());
+  }
+
+ private:
+  std::unique_ptr<sdre::Plant> inner_;
+};
+
+}  // namespace
+
+TEST_CASE("runner: sampled-data loop on the linear plant is the discrete closed form", "[runner]") {
+  // With a fixed LQR gain K on x' = A x + E u, one sample maps x_k to
+  // x_{k+1} = (e^{AT} − ∫₀ᵀ e^{As} ds E K) x_k: an independent reference via the exponential of
+  // the augmented matrix [[A, E], [0, 0]].
+  const sdre::test::TempDir dir;
+  const auto config = sdre::load_experiment_file(dir.write(
+      "e.yaml", experiment_text("linear", "0.2",
+                                "  - {name: LQR, kind: lqr, backend: schur, Q: 0.001, R: 10}\n")));
+  const auto setup = sdre::make_experiment_setup(config);
+  const auto run = sdre::run_controller(config, setup, config.controllers[0]);
+  REQUIRE(run.status == sdre::RunStatus::kComplete);
+  REQUIRE(run.trajectory.samples.size() == 201);
+
+  const sdre::LqrController lqr(setup.model, config.controllers[0].Q, config.controllers[0].R,
+                                "schur");
+  const int n = 4, m = 6;
+  Eigen::MatrixXd aug = Eigen::MatrixXd::Zero(n + m, n + m);
+  aug.topLeftCorner(n, n) = setup.model.a() * 1e-3;
+  aug.topRightCorner(n, m) = setup.model.e() * 1e-3;
+  // Matrix exponential by scaling and squaring of a Taylor series (‖aug‖ ≈ 20 → 2^-10 scaling).
+  Eigen::MatrixXd scaled = aug / 1024.0, term = Eigen::MatrixXd::Identity(n + m, n + m);
+  Eigen::MatrixXd phi = term;
+  for (int k = 1; k < 30; ++k) {
+    term = term * scaled / k;
+    phi += term;
+  }
+  for (int i = 0; i < 10; ++i) phi = phi * phi;
+  const Eigen::MatrixXd step = phi.topLeftCorner(n, n) - phi.topRightCorner(n, m) * lqr.K();
+  Eigen::VectorXd x = run.trajectory.samples[0].x;
+  double worst = 0.0;
+  for (const auto& sample : run.trajectory.samples) {
+    worst = std::max(worst, (sample.x - x).head(2).cwiseAbs().maxCoeff());
+    x = step * x;
+  }
+  CHECK(worst < 1e-7);
+}
+
+TEST_CASE("runner: records tendons, metrics and solver statistics", "[runner]") {
+  const sdre::test::TempDir dir;
+  const auto config =
+      sdre::load_experiment_file(dir.write("e.yaml", experiment_text("nonlinear", "0.3")));
+  const auto setup = sdre::make_experiment_setup(config);
+  const auto run = sdre::run_controller(config, setup, config.controllers[1]);
+  REQUIRE(run.status == sdre::RunStatus::kComplete);
+  const auto& first = run.trajectory.samples.front();
+  // l = l_o + J_t Δq + R_a u at the first sample.
+  const Eigen::VectorXd l = setup.op.elongation +
+                            setup.arm.parameters().tendon_jacobian * first.x.head(2) +
+                            setup.arm.parameters().motor_pulley_radii.cwiseProduct(first.u);
+  CHECK((first.elongation - l).norm() < 1e-15);
+  CHECK(first.slack_tendons == 2);         // Δq2 = −90°: two tendons pushed below zero
+  CHECK(first.out_of_range_tendons == 2);  // and two stretched beyond the 12 mm fit
+  CHECK(run.metrics.slack_samples > 0);
+  CHECK(run.metrics.min_elongation_m < 0.0);
+  CHECK(run.metrics.peak_tension_N > 75.0);
+  CHECK(run.integrator.root_events > 0);  // the kinks were located, not stepped over
+  CHECK(run.solver.fallbacks == 0);
+}
+
+TEST_CASE("runner: a stop request ends the run as interrupted, keeping what was computed",
+          "[runner]") {
+  const sdre::test::TempDir dir;
+  const auto config =
+      sdre::load_experiment_file(dir.write("e.yaml", experiment_text("bilinear", "0.5")));
+  const auto setup = sdre::make_experiment_setup(config);
+  std::atomic<bool> stop{true};
+  sdre::RunOptions options;
+  options.stop = &stop;
+  const auto run = sdre::run_controller(config, setup, config.controllers[1], options);
+  CHECK(run.status == sdre::RunStatus::kInterrupted);
+  CHECK_THAT(run.reason, Catch::Contains("interrupted at t = 0"));
+  CHECK(run.trajectory.samples.size() == 1);
+}
+
+TEST_CASE("runner: an integrator failure stops the run with the time and the reason", "[runner]") {
+  const sdre::test::TempDir dir;
+  const auto config =
+      sdre::load_experiment_file(dir.write("e.yaml", experiment_text("bilinear", "0.5")));
+  auto setup = sdre::make_experiment_setup(config);
+  setup.plant = std::make_unique<PoisonedPlant>(std::move(setup.plant));
+  const auto run = sdre::run_controller(config, setup, config.controllers[1]);
+  CHECK(run.status == sdre::RunStatus::kFailed);
+  CHECK_THAT(run.reason,
+             Catch::Contains("integrator failed in the sample interval starting at t ="));
+  REQUIRE(run.trajectory.samples.size() > 3);
+  CHECK(run.trajectory.samples.size() < 500);
+  CHECK(run.trajectory.samples.back().x.allFinite());  // nothing after the failure was recorded
+}
