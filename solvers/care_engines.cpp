@@ -201,7 +201,8 @@ void NewtonCare::resize(int n) {
 }
 
 NewtonOutcome NewtonCare::iterate(const PreparedCare& care, const RiccatiSettings& settings,
-                                  Eigen::MatrixXd& x, int max_steps, double tolerance) {
+                                  Eigen::MatrixXd& x, int max_steps, double tolerance,
+                                  bool require_small_step) {
   const int n = care.n;
   resize(n);
   if (lyapunov_.settings().kronecker_max_n != settings.kronecker_max_n) {
@@ -213,8 +214,10 @@ NewtonOutcome NewtonCare::iterate(const PreparedCare& care, const RiccatiSetting
   NewtonOutcome out;
   out.rcond = std::numeric_limits<double>::quiet_NaN();
   out.residual = care_residual(care.problem->A, g, care.problem->Q, x, r_, work_);
+  double last_step = std::numeric_limits<double>::infinity();
   for (;;) {
-    if (out.residual <= tolerance) {
+    if (out.residual <= tolerance &&
+        (!require_small_step || last_step <= settings.step_acceptance)) {
       out.converged = true;
       return out;
     }
@@ -251,6 +254,7 @@ NewtonOutcome NewtonCare::iterate(const PreparedCare& care, const RiccatiSetting
       out.converged = out.residual <= tolerance;
       return out;
     }
+    last_step = x_size > 0.0 ? step_size / x_size : step_size;
     if (step_size <= settings.step_tolerance * x_size) {
       out.converged = true;
       return out;

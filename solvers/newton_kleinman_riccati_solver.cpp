@@ -25,7 +25,8 @@ class NewtonKleinmanRiccatiSolver final : public RiccatiSolver {
       result.rcond = schur_rcond;
     }
     const detail::NewtonOutcome out =
-        newton_.iterate(care, s, result.X, s.max_iterations, s.residual_tolerance);
+        newton_.iterate(care, s, result.X, s.max_iterations, s.residual_tolerance,
+                        /*require_small_step=*/result.warm_started);
     result.iterations = out.iterations;
     if (out.iterations > 0) result.rcond = out.rcond;
     if (out.status != RiccatiStatus::kSuccess) {

@@ -124,6 +124,7 @@ bool RealSchur::francis_qr(bool compute_u) {
       if (std::abs(H(l, l - 1)) < eps * s) break;
       --l;
     }
+    if (l > 0) H(l, l - 1) = 0.0;  // split: the block above is independent
     if (l == n) {
       H(n, n) += exshift;
       if (n > 0) H(n, n - 1) = 0.0;
@@ -269,6 +270,9 @@ bool RealSchur::francis_qr(bool compute_u) {
       }
     }
   }
+  // Remove what the bulge chase left below the subdiagonal (dtrsen reads whole blocks).
+  for (int j = 0; j < nn; ++j)
+    for (int i = j + 2; i < nn; ++i) H(i, j) = 0.0;
   return true;
 }
 

@@ -46,6 +46,12 @@ struct RiccatiSettings {
   // Newton-Kleinman: also stop when the step ||t N||_1 <= step_tolerance * ||X||_1 (rounding
   // level).
   double step_tolerance = 1e-15;
+  // Newton-Kleinman from a warm start: the residual alone is not enough, because on a stiff
+  // problem (the paper's SDRE: ||A|| = 3e4, tiny Q) a residual of 1e-15 still allows a relative
+  // error of 1e-7 in X. A warm start therefore takes at least one step, and converges when the
+  // residual is below residual_tolerance and the last relative step is below this: Newton's
+  // quadratic convergence then leaves an error of about (step)^2 times a problem constant.
+  double step_acceptance = 1e-7;
   // Newton-Kleinman: iteration limit (a warm start from the previous sample needs 1-3).
   int max_iterations = 50;
   // Schur: refine by up to this many Newton steps when the residual exceeds refinement_threshold.

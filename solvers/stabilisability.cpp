@@ -24,9 +24,7 @@ const StabilisabilityReport& StabilisabilityTest::check(
     return report_;
   }
   const double norm_a = a.cwiseAbs().colwise().sum().maxCoeff();
-  const double norm_ab = std::max(norm_a, m > 0 ? b.cwiseAbs().colwise().sum().maxCoeff() : 0.0);
   const double margin = settings_.margin_tolerance * std::max(1.0, norm_a);
-  const double scale = std::max(1.0, norm_ab);
   for (int i = 0; i < n; ++i) {
     const double re = schur_.eigenvalues_real()(i);
     const double im = schur_.eigenvalues_imag()(i);
@@ -35,8 +33,20 @@ const StabilisabilityReport& StabilisabilityTest::check(
     pencil_.leftCols(n) = a.cast<std::complex<double>>();
     pencil_.leftCols(n).diagonal().array() -= std::complex<double>(re, im);
     pencil_.rightCols(m) = b.cast<std::complex<double>>();
+    // Rank is invariant under row and column scaling: equilibrate (powers of 2, a few passes) so
+    // that a badly scaled state, x' = D x, does not look like a lost rank.
+    for (int pass = 0; pass < 4; ++pass) {
+      for (int i = 0; i < n; ++i) {
+        const double r = pencil_.row(i).norm();
+        if (r > 0) pencil_.row(i) *= std::exp2(-std::round(std::log2(r)));
+      }
+      for (int j = 0; j < n + m; ++j) {
+        const double c = pencil_.col(j).norm();
+        if (c > 0) pencil_.col(j) *= std::exp2(-std::round(std::log2(c)));
+      }
+    }
     svd_.compute(pencil_);
-    const double sigma = svd_.singularValues()(n - 1) / scale;
+    const double sigma = svd_.singularValues()(n - 1) / std::max(1.0, svd_.singularValues()(0));
     ++report_.tested_modes;
     if (sigma < report_.weakest_sigma) {
       report_.weakest_sigma = sigma;

@@ -2,10 +2,11 @@
 // Stabilisability of (A, B) by the Popov-Belevitch-Hautus test: (A, B) is stabilisable iff
 // rank [A - lambda I, B] = n for every eigenvalue lambda of A with Re lambda >= 0.
 // Numerically: every eigenvalue with Re lambda >= -margin_tolerance * max(1, ||A||_1) is tested,
-// and it is uncontrollable if the smallest singular value of [A - lambda I, B] is at most
-// rank_tolerance * max(1, ||[A, B]||_1). A stable A needs no singular value decomposition, so for
-// the usual case the test costs one eigenvalue computation of A.
-// The Riccati solvers call it before they solve; it is exposed for models and certificates.
+// and it is uncontrollable if the smallest singular value of [A - lambda I, B], after row and
+// column equilibration by powers of 2 (rank is invariant, a badly scaled state is not a lost
+// rank), is at most rank_tolerance times the largest. A stable A needs no singular value
+// decomposition, so for the usual case the test costs one eigenvalue computation of A. The Riccati
+// solvers call it before they solve; it is exposed for models and certificates.
 #include <Eigen/Core>
 #include <Eigen/SVD>
 #include <complex>
@@ -24,7 +25,7 @@ struct StabilisabilityReport {
   bool eigenvalues_converged = true;  // false: the QR iteration for eig(A) failed
   // The eigenvalue with the smallest relative sigma_min among the tested ones (if any), and it.
   std::complex<double> weakest_mode{0.0, 0.0};
-  double weakest_sigma = 1.0;  // relative to max(1, ||[A, B]||_1); 1 when nothing was tested
+  double weakest_sigma = 1.0;  // relative sigma_min; 1 when nothing was tested
   int tested_modes = 0;
 };
 

@@ -1,0 +1,272 @@
+// Properties and references for the Riccati backends (solvers/riccati_solver.hpp): every backend
+// on the paper's SDRE, closed-form problems (scalar CAREs rotated and scaled, including badly
+// scaled ones), backend agreement over the paper's sweep, one test per status, and no
+// allocation on the hot path.
+#include "solvers/riccati_solver.hpp"
+
+#include <Eigen/Dense>
+#include <atomic>
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <limits>
+#include <new>
+#include <nlohmann/json.hpp>
+
+namespace {
+
+// Counting global allocator: a test switches counting on around the code it measures.
+std::atomic<long> g_allocations{0};
+thread_local bool g_counting = false;
+
+}  // namespace
+
+void* operator new(std::size_t size) {
+  if (g_counting) ++g_allocations;
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+namespace {
+
+using Eigen::MatrixXd;
+using sdre::RiccatiStatus;
+
+struct PaperSdre {
+  MatrixXd A, E, F2, Q, R;
+  MatrixXd B(double dq2) const { return E + F2 * dq2; }
+};
+
+MatrixXd matrix_from_json(const nlohmann::json& rows) {
+  MatrixXd m(rows.size(), rows.at(0).size());
+  for (std::size_t i = 0; i < rows.size(); ++i)
+    for (std::size_t j = 0; j < rows[i].size(); ++j) m(i, j) = rows[i][j].get<double>();
+  return m;
+}
+
+PaperSdre load_paper() {
+  std::ifstream in(std::string(SDRE_SOURCE_DIR) +
+                   "/data/benchmarks/nakayama2015-printed-sdre.json");
+  REQUIRE(in.good());
+  const nlohmann::json j = nlohmann::json::parse(in);
+  return {matrix_from_json(j["A"]), matrix_from_json(j["E"]), matrix_from_json(j["F2"]),
+          matrix_from_json(j["Q"]), matrix_from_json(j["R"])};
+}
+
+double dq2_at(int k, int samples = 2000) {
+  return (-90.0 + 135.0 * k / (samples - 1)) * M_PI / 180.0;
+}
+
+void check_properties(const sdre::RiccatiResult& r, const MatrixXd& A, const MatrixXd& B,
+                      const MatrixXd& R) {
+  REQUIRE(r.status == RiccatiStatus::kSuccess);
+  CHECK(r.residual <= 1e-13);
+  CHECK((r.X - r.X.transpose()).norm() <= 1e-14 * r.X.norm());
+  CHECK(Eigen::SelfAdjointEigenSolver<MatrixXd>(r.X).eigenvalues().minCoeff() >=
+        -1e-12 * r.X.norm());
+  const MatrixXd K = R.llt().solve(B.transpose() * r.X);
+  CHECK((K - r.K).norm() <= 1e-12 * K.norm());
+  const Eigen::VectorXcd eig = (A - B * r.K).eigenvalues();
+  CHECK(eig.real().maxCoeff() < 0.0);
+  REQUIRE(r.closed_loop_eigenvalues.size() == A.rows());
+  CHECK(r.closed_loop_eigenvalues.real().maxCoeff() < 0.0);
+}
+
+// Scalar CARE 2 a x - (b^2 / r) x^2 + q = 0 has x = (a + sqrt(a^2 + b^2 q / r)) r / b^2.
+// Diagonal problems of such scalars, seen through an orthogonal change of state V, are full
+// problems whose solution is V^T diag(x) V: a closed form at any scaling.
+struct ClosedForm {
+  MatrixXd A, B, Q, R, X;
+};
+
+ClosedForm closed_form(const Eigen::VectorXd& a, const Eigen::VectorXd& b, const Eigen::VectorXd& q,
+                       unsigned seed) {
+  const int n = static_cast<int>(a.size());
+  std::srand(seed);
+  const MatrixXd V = Eigen::HouseholderQR<MatrixXd>(MatrixXd::Random(n, n)).householderQ();
+  Eigen::VectorXd x(n);
+  for (int i = 0; i < n; ++i) {
+    const double g = b(i) * b(i);
+    // Written without cancellation for a < 0: x = q / (sqrt(a^2 + g q) - a).
+    x(i) = a(i) >= 0 ? (a(i) + std::sqrt(a(i) * a(i) + g * q(i))) / g
+                     : q(i) / (std::sqrt(a(i) * a(i) + g * q(i)) - a(i));
+  }
+  ClosedForm c;
+  c.A = V.transpose() * a.asDiagonal() * V;
+  c.B = V.transpose() * b.asDiagonal();
+  c.Q = V.transpose() * q.asDiagonal() * V;
+  c.Q = 0.5 * (c.Q + c.Q.transpose()).eval();
+  c.R = MatrixXd::Identity(n, n);
+  c.X = V.transpose() * x.asDiagonal() * V;
+  return c;
+}
+
+}  // namespace
+
+TEST_CASE("registry creates every backend by name and lists them on an unknown name") {
+  const std::vector<std::string> names = sdre::riccati_solver_names();
+  REQUIRE(names == std::vector<std::string>{"schur", "newton-kleinman"});
+  for (const std::string& name : names) CHECK(sdre::make_riccati_solver(name)->name() == name);
+  try {
+    sdre::make_riccati_solver("lmi");
+    FAIL("expected std::invalid_argument");
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    CHECK(what.find("'lmi'") != std::string::npos);
+    CHECK(what.find("'schur', 'newton-kleinman'") != std::string::npos);
+  }
+}
+
+TEST_CASE("every backend solves the paper's SDRE with a stabilising, symmetric PSD X") {
+  const PaperSdre p = load_paper();
+  for (const std::string& name : sdre::riccati_solver_names()) {
+    INFO(name);
+    auto solver = sdre::make_riccati_solver(name);
+    for (int k : {0, 700, 1333, 1999}) {
+      const MatrixXd B = p.B(dq2_at(k));
+      check_properties(solver->solve({p.A, B, p.Q, p.R}), p.A, B, p.R);
+    }
+  }
+}
+
+TEST_CASE("backends agree to 1e-10 relative over the paper's dq2 sweep, Newton-Kleinman warm") {
+  const PaperSdre p = load_paper();
+  auto schur = sdre::make_riccati_solver("schur");
+  auto newton = sdre::make_riccati_solver("newton-kleinman");
+  sdre::RiccatiResult rs, rn;
+  MatrixXd previous;
+  double worst = 0.0;
+  int warm = 0;
+  for (int k = 0; k < 2000; ++k) {
+    const MatrixXd B = p.B(dq2_at(k));
+    schur->solve({p.A, B, p.Q, p.R}, nullptr, rs);
+    newton->solve({p.A, B, p.Q, p.R}, k == 0 ? nullptr : &previous, rn);
+    REQUIRE(rs.ok());
+    REQUIRE(rn.ok());
+    warm += rn.warm_started ? 1 : 0;
+    previous = rn.X;
+    worst = std::max(worst, (rs.X - rn.X).norm() / rs.X.norm());
+  }
+  CHECK(warm == 1999);
+  CHECK(worst <= 1e-10);
+}
+
+TEST_CASE("closed-form CAREs, also in badly scaled state coordinates, to a small forward error") {
+  // A well-conditioned closed-form problem (scalar condition numbers below 10), then seen in
+  // coordinates x' = D x with D = diag(1, s, 1/s, s^2): A' = D A D^-1, B' = D B, Q' = D^-1 Q D^-1,
+  // X' = D^-1 X D^-1. The scaling changes nothing in exact arithmetic; a solver that balances
+  // keeps the relative forward error at rounding level (measured entrywise relative to
+  // sqrt(X'_ii X'_jj), the natural size of X'_ij).
+  Eigen::VectorXd a(4), b(4), q(4);
+  a << 1.0, -2.0, 0.5, -10.0;
+  b << 1.0, 2.0, 0.5, 3.0;
+  q << 1.0, 2.0, 1.0, 0.5;
+  const ClosedForm c = closed_form(a, b, q, 7);
+  for (double s : {1.0, 1e3, 1e6}) {
+    Eigen::VectorXd d(4);
+    d << 1.0, s, 1.0 / s, s * s;
+    const MatrixXd D = d.asDiagonal(), Dinv = d.cwiseInverse().asDiagonal();
+    const MatrixXd A = D * c.A * Dinv, B = D * c.B, Q = Dinv * c.Q * Dinv, X = Dinv * c.X * Dinv;
+    for (const std::string& name : sdre::riccati_solver_names()) {
+      const sdre::RiccatiResult r = sdre::make_riccati_solver(name)->solve({A, B, Q, c.R});
+      INFO(name << " scale " << s << ": " << sdre::to_string(r.status) << " " << r.detail);
+      REQUIRE(r.ok());
+      double worst = 0.0;
+      for (int i = 0; i < 4; ++i)
+        for (int j = 0; j < 4; ++j)
+          worst = std::max(worst, std::abs(r.X(i, j) - X(i, j)) / std::sqrt(X(i, i) * X(j, j)));
+      CHECK(worst <= 1e-13);
+    }
+  }
+}
+
+TEST_CASE("each status is reported for a problem that provokes it, with NaN X") {
+  auto schur = sdre::make_riccati_solver("schur");
+  const MatrixXd I2 = MatrixXd::Identity(2, 2);
+  MatrixXd A(2, 2), B(2, 1), R(1, 1);
+  A << 0, 1, -2, -3;
+  B << 0, 1;
+  R << 1;
+  auto status_of = [&](const MatrixXd& a, const MatrixXd& b, const MatrixXd& q, const MatrixXd& r) {
+    const sdre::RiccatiResult res = schur->solve({a, b, q, r});
+    if (!res.ok()) CHECK(res.X.array().isNaN().all());
+    return res.status;
+  };
+  CHECK(status_of(A, B, I2, R) == RiccatiStatus::kSuccess);
+  MatrixXd bad = A;
+  bad(0, 0) = std::numeric_limits<double>::quiet_NaN();
+  CHECK(status_of(bad, B, I2, R) == RiccatiStatus::kInputNotFinite);
+  CHECK(status_of(A, MatrixXd::Ones(3, 1), I2, R) == RiccatiStatus::kShapesInconsistent);
+  MatrixXd q_asym(2, 2), q_indef(2, 2);
+  q_asym << 1, 1, 0, 1;
+  q_indef << 1, 0, 0, -1;
+  CHECK(status_of(A, B, q_asym, R) == RiccatiStatus::kQNotSymmetricPsd);
+  CHECK(status_of(A, B, q_indef, R) == RiccatiStatus::kQNotSymmetricPsd);
+  CHECK(status_of(A, B, I2, -R) == RiccatiStatus::kRNotSymmetricPd);
+  CHECK(status_of(A, B, I2, MatrixXd::Zero(1, 1)) == RiccatiStatus::kRNotSymmetricPd);
+  // An unstable mode that B does not reach.
+  MatrixXd a_uncontrollable(2, 2), b_uncontrollable(2, 1);
+  a_uncontrollable << 1, 0, 0, -1;
+  b_uncontrollable << 0, 1;
+  CHECK(status_of(a_uncontrollable, b_uncontrollable, I2, R) == RiccatiStatus::kNotStabilisable);
+  // An undamped oscillator that Q does not see: Hamiltonian eigenvalues +-i (a Jordan pair).
+  MatrixXd oscillator(2, 2);
+  oscillator << 0, 1, -1, 0;
+  CHECK(status_of(oscillator, B, MatrixXd::Zero(2, 2), R) ==
+        RiccatiStatus::kHamiltonianImaginaryAxis);
+  // Newton-Kleinman allowed one step from a poor (but stabilising) warm start.
+  sdre::RiccatiSettings one_step;
+  one_step.max_iterations = 1;
+  auto newton = sdre::make_riccati_solver("newton-kleinman", one_step);
+  const MatrixXd zero = MatrixXd::Zero(2, 2);
+  const sdre::RiccatiResult r = newton->solve({A, B, I2, R}, zero);
+  CHECK(r.status == RiccatiStatus::kNoConvergence);
+  CHECK(r.X.array().isNaN().all());
+  for (RiccatiStatus s :
+       {RiccatiStatus::kSuccess, RiccatiStatus::kInputNotFinite, RiccatiStatus::kShapesInconsistent,
+        RiccatiStatus::kQNotSymmetricPsd, RiccatiStatus::kRNotSymmetricPd,
+        RiccatiStatus::kNotStabilisable, RiccatiStatus::kHamiltonianImaginaryAxis,
+        RiccatiStatus::kSingularSolve, RiccatiStatus::kNoConvergence}) {
+    CHECK(!sdre::to_string(s).empty());
+  }
+  CHECK(sdre::to_string(RiccatiStatus::kNotStabilisable) == "(A, B) is not stabilisable");
+}
+
+TEST_CASE("a non-stabilising warm start falls back to a cold start") {
+  MatrixXd A(2, 2), B(2, 1), R(1, 1);
+  A << 1, 1, 0, 2;  // unstable: X0 = 0 is not stabilising
+  B << 0, 1;
+  R << 1;
+  auto newton = sdre::make_riccati_solver("newton-kleinman");
+  const sdre::RiccatiResult r =
+      newton->solve({A, B, MatrixXd::Identity(2, 2), R}, MatrixXd::Zero(2, 2));
+  check_properties(r, A, B, R);
+  CHECK_FALSE(r.warm_started);
+}
+
+TEST_CASE("after the first call for a size, solve allocates nothing") {
+  const PaperSdre p = load_paper();
+  for (const std::string& name : sdre::riccati_solver_names()) {
+    INFO(name);
+    auto solver = sdre::make_riccati_solver(name);
+    sdre::RiccatiResult result;
+    MatrixXd B = p.B(dq2_at(0));
+    solver->solve({p.A, B, p.Q, p.R}, nullptr, result);
+    MatrixXd previous = result.X;
+    solver->solve({p.A, B, p.Q, p.R}, &previous, result);
+    for (int k = 1; k < 50; ++k) {
+      B = p.B(dq2_at(k));  // same size: no reallocation
+      previous = result.X;
+      g_allocations = 0;
+      g_counting = true;
+      solver->solve({p.A, B, p.Q, p.R}, &previous, result);
+      solver->solve({p.A, B, p.Q, p.R}, nullptr, result);
+      g_counting = false;
+      REQUIRE(result.ok());
+      CHECK(g_allocations == 0);
+    }
+  }
+}
