@@ -16,5 +16,6 @@ struct CommandFailure : std::runtime_error {
 };
 
 void add_model_command(CLI::App& app);
+void add_care_command(CLI::App& app);
 
 }  // namespace sdre::cli

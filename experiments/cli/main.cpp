@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
                        std::string("sdre ") + sdre::kVersion + " (git " + sdre::kGitRevision + ")");
   app.require_subcommand(1);
   sdre::cli::add_model_command(app);
+  sdre::cli::add_care_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

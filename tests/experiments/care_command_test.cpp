@@ -1,0 +1,82 @@
+// `sdre care` end to end: JSON out, the status in words and exit 1 for an unsolvable problem,
+// exit 2 naming file and key for bad input.
+#include <sys/wait.h>
+
+#include <array>
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace {
+
+struct Run {
+  int code = -1;
+  std::string out;
+};
+
+Run run(const std::string& args) {
+  const std::string command = std::string(SDRE_CLI_PATH) + " " + args + " 2>&1";
+  Run r;
+  FILE* pipe = popen(command.c_str(), "r");
+  REQUIRE(pipe != nullptr);
+  std::array<char, 4096> buffer{};
+  while (fgets(buffer.data(), buffer.size(), pipe) != nullptr) r.out += buffer.data();
+  const int status = pclose(pipe);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+std::string write(const std::string& name, const std::string& text) {
+  const std::filesystem::path p = std::filesystem::temp_directory_path() / ("sdre_care_" + name);
+  std::ofstream(p) << text;
+  return p.string();
+}
+
+}  // namespace
+
+TEST_CASE("sdre care --json prints X, K, residual, iterations, status, seconds") {
+  const std::string file =
+      write("ok.json", R"({"A": [[0,1],[-2,-3]], "B": [[0],[1]], "Q": [[1,0],[0,1]], "R": [[1]]})");
+  for (const char* backend : {"schur", "newton-kleinman"}) {
+    const Run r = run(std::string("care --backend ") + backend + " " + file + " --json");
+    REQUIRE(r.code == 0);
+    const nlohmann::json j = nlohmann::json::parse(r.out);
+    for (const char* key : {"X", "K", "residual", "iterations", "status", "seconds"})
+      CHECK(j.contains(key));
+    // Closed form: x12 = x22 = sqrt(5) - 2, x11 = sqrt(5) - 1 (checked by substitution).
+    CHECK(j["X"][0][0].get<double>() == Approx(std::sqrt(5.0) - 1.0).epsilon(1e-14));
+    CHECK(j["residual"].get<double>() <= 1e-14);
+  }
+}
+
+TEST_CASE("sdre care: an unsolvable problem exits 1 with the status in words") {
+  const std::string file = write(
+      "unstab.json", R"({"A": [[1,0],[0,-1]], "B": [[0],[1]], "Q": [[1,0],[0,1]], "R": [[1]]})");
+  const Run r = run("care " + file);
+  CHECK(r.code == 1);
+  CHECK(r.out.find("(A, B) is not stabilisable") != std::string::npos);
+}
+
+TEST_CASE("sdre care: bad input names the file and the key") {
+  const std::string ragged =
+      write("ragged.json", R"({"A": [[1,0],[0]], "B": [[0],[1]], "Q": [[1,0],[0,1]], "R": [[1]]})");
+  Run r = run("care " + ragged);
+  CHECK(r.code == 2);
+  CHECK(r.out.find(ragged) != std::string::npos);
+  CHECK(r.out.find("'A'") != std::string::npos);
+  const std::string missing = write("missing.json", R"({"A": [[1]], "B": [[1]], "Q": [[1]]})");
+  r = run("care " + missing);
+  CHECK(r.code == 2);
+  CHECK(r.out.find("missing key 'R'") != std::string::npos);
+  const std::string broken = write("broken.json", R"({"A": [[1]], )");
+  r = run("care " + broken);
+  CHECK(r.code == 2);
+  CHECK(r.out.find("not valid JSON") != std::string::npos);
+  r = run("care --backend nope " + missing);
+  CHECK(r.code == 2);
+  CHECK(r.out.find("'schur', 'newton-kleinman'") != std::string::npos);
+}
