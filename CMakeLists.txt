@@ -70,6 +70,9 @@ target_compile_definitions(sdre_analysis PRIVATE SDRE_SYSTEM_PYTHON="${SDRE_SYST
 sdre_folder_library(sdre_experiments experiments)
 target_link_libraries(sdre_experiments PUBLIC sdre_analysis yaml-cpp nlohmann_json::nlohmann_json
                                               CLI11::CLI11 Threads::Threads)
+# SLICOT (libslicot-dev): the SB02MD baseline of `sdre bench riccati`, nothing else.
+find_library(SLICOT_LIBRARY slicot REQUIRED)
+target_link_libraries(sdre_experiments PRIVATE ${SLICOT_LIBRARY} ${LAPACK_LIBRARIES})
 
 add_library(sdre INTERFACE)
 target_link_libraries(sdre INTERFACE sdre_experiments)

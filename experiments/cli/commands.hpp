@@ -17,5 +17,6 @@ struct CommandFailure : std::runtime_error {
 
 void add_model_command(CLI::App& app);
 void add_care_command(CLI::App& app);
+void add_bench_command(CLI::App& app);
 
 }  // namespace sdre::cli

@@ -1,0 +1,280 @@
+// `sdre bench riccati [--json]`: timings of every Riccati backend, cold and warm, on the paper's
+// SDRE sweep (data/benchmarks/nakayama2015-printed-sdre.json: B = E + F2 dq2 at 2000 values of
+// dq2 from -90 to +45 deg, visited in order), against SLICOT SB02MD measured in the same process,
+// plus a scaling series on random stabilisable problems. Harness: one warm-up sweep, then
+// `repetitions` sweeps; every solve is timed alone (steady_clock) and the median is reported.
+#include <CLI/CLI.hpp>
+#include <Eigen/Dense>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "experiments/cli/commands.hpp"
+#include "sdre/version.hpp"
+#include "solvers/riccati_solver.hpp"
+#include "solvers/stabilisability.hpp"
+
+extern "C" void sb02md_(const char* dico, const char* hinv, const char* uplo, const char* scal,
+                        const char* sort, const int* n, double* a, const int* lda, double* g,
+                        const int* ldg, double* q, const int* ldq, double* rcond, double* wr,
+                        double* wi, double* s, const int* lds, double* u, const int* ldu,
+                        int* iwork, double* dwork, const int* ldwork, int* bwork, int* info,
+                        std::size_t, std::size_t, std::size_t, std::size_t, std::size_t);
+
+namespace sdre::cli {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+struct Problem {
+  Eigen::MatrixXd A, B, Q, R;
+};
+
+// SB02MD with G = B R^{-1} B^T formed as the caller of `care` would (Cholesky of R), all inside
+// the timed region; workspaces allocated once.
+class Sb02md {
+ public:
+  explicit Sb02md(int n)
+      : n_(n),
+        a_(n, n),
+        g_(n, n),
+        q_(n, n),
+        s_(2 * n, 2 * n),
+        u_(2 * n, 2 * n),
+        wr_(2 * n),
+        wi_(2 * n),
+        iwork_(2 * n),
+        bwork_(2 * n),
+        dwork_(std::max(2, 6 * n) * 8) {}
+  int solve(const Problem& p) {
+    llt_.compute(p.R);
+    rb_ = p.B.transpose();
+    llt_.matrixL().solveInPlace(rb_);
+    g_.noalias() = rb_.transpose() * rb_;
+    a_ = p.A;
+    q_ = p.Q;
+    const int n2 = 2 * n_, ldw = static_cast<int>(dwork_.size());
+    int info = 0;
+    double rcond = 0;
+    sb02md_("C", "D", "U", "N", "S", &n_, a_.data(), &n_, g_.data(), &n_, q_.data(), &n_, &rcond,
+            wr_.data(), wi_.data(), s_.data(), &n2, u_.data(), &n2, iwork_.data(), dwork_.data(),
+            &ldw, bwork_.data(), &info, 1, 1, 1, 1, 1);
+    return info;
+  }
+  const Eigen::MatrixXd& x() const { return q_; }
+
+ private:
+  int n_;
+  Eigen::MatrixXd a_, g_, q_, s_, u_, rb_;
+  Eigen::VectorXd wr_, wi_;
+  std::vector<int> iwork_, bwork_;
+  std::vector<double> dwork_;
+  Eigen::LLT<Eigen::MatrixXd> llt_;
+};
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
+
+Eigen::MatrixXd read_matrix(const nlohmann::json& j, const std::string& key) {
+  const nlohmann::json& rows = j.at(key);
+  Eigen::MatrixXd m(rows.size(), rows.at(0).size());
+  for (std::size_t i = 0; i < rows.size(); ++i)
+    for (std::size_t k = 0; k < rows[i].size(); ++k) m(i, k) = rows[i][k].get<double>();
+  return m;
+}
+
+struct Series {
+  std::vector<Problem> problems;
+};
+
+// Times `sweeps` passes over the problems (after one warm-up pass). Returns per-solve medians.
+nlohmann::json time_backend(const std::string& name, const Series& s, bool warm, int sweeps,
+                            double* median_us_out) {
+  auto solver = make_riccati_solver(name);
+  RiccatiResult result;
+  Eigen::MatrixXd previous;
+  std::vector<double> times;
+  std::vector<double> iterations;
+  int failures = 0;
+  for (int pass = 0; pass <= sweeps; ++pass) {
+    bool first = true;
+    for (const Problem& p : s.problems) {
+      const RiccatiProblem problem{p.A, p.B, p.Q, p.R};
+      const Eigen::MatrixXd* start = (warm && !first) ? &previous : nullptr;
+      const auto t0 = Clock::now();
+      solver->solve(problem, start, result);
+      const auto t1 = Clock::now();
+      if (!result.ok()) ++failures;
+      if (warm) previous = result.X;
+      first = false;
+      if (pass == 0) continue;
+      times.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+      iterations.push_back(result.iterations);
+    }
+  }
+  const double med = median(times);
+  if (median_us_out) *median_us_out = med;
+  return {{"backend", name},        {"mode", warm ? "warm" : "cold"},
+          {"median_us", med},       {"iterations_median", median(iterations)},
+          {"solves", times.size()}, {"failures", failures}};
+}
+
+nlohmann::json time_sb02md(const Series& s, int sweeps, double* median_us_out) {
+  Sb02md slicot(static_cast<int>(s.problems.front().A.rows()));
+  std::vector<double> times;
+  int failures = 0;
+  for (int pass = 0; pass <= sweeps; ++pass) {
+    for (const Problem& p : s.problems) {
+      const auto t0 = Clock::now();
+      const int info = slicot.solve(p);
+      const auto t1 = Clock::now();
+      if (info != 0) ++failures;
+      if (pass > 0) times.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+    }
+  }
+  const double med = median(times);
+  if (median_us_out) *median_us_out = med;
+  return {{"backend", "slicot-sb02md"}, {"mode", "cold"},         {"median_us", med},
+          {"iterations_median", 0},     {"solves", times.size()}, {"failures", failures}};
+}
+
+Series paper_sweep(const std::string& file, int samples) {
+  std::ifstream in(file);
+  if (!in) throw std::invalid_argument(file + ": cannot open the benchmark problem");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  const Eigen::MatrixXd A = read_matrix(j, "A"), E = read_matrix(j, "E"), F = read_matrix(j, "F2"),
+                        Q = read_matrix(j, "Q"), R = read_matrix(j, "R");
+  Series s;
+  for (int k = 0; k < samples; ++k) {
+    const double dq2 = (-90.0 + 135.0 * k / (samples - 1)) * M_PI / 180.0;
+    s.problems.push_back({A, E + F * dq2, Q, R});
+  }
+  return s;
+}
+
+// A random stabilisable problem of size n (m = max(1, n / 2) inputs), then a drift of 1e-3 per
+// step in A along a fixed direction: what a warm start sees in a loop.
+Series random_series(int n, int steps, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> normal;
+  const int m = std::max(1, n / 2);
+  auto random = [&](int r, int c) {
+    Eigen::MatrixXd x(r, c);
+    for (int i = 0; i < r; ++i)
+      for (int k = 0; k < c; ++k) x(i, k) = normal(rng);
+    return x;
+  };
+  Eigen::MatrixXd A, B;
+  do {
+    A = random(n, n) / std::sqrt(double(n));
+    B = random(n, m);
+  } while (!is_stabilisable(A, B));
+  const Eigen::MatrixXd D = random(n, n) / std::sqrt(double(n));
+  Series s;
+  for (int k = 0; k < steps; ++k) {
+    s.problems.push_back(
+        {A + 1e-3 * k * D, B, Eigen::MatrixXd::Identity(n, n), Eigen::MatrixXd::Identity(m, m)});
+  }
+  return s;
+}
+
+struct BenchOptions {
+  std::string what;
+  bool json = false;
+  int repetitions = 5;
+  int samples = 2000;
+  std::string data;
+};
+
+void run_bench(const BenchOptions& o) {
+  if (o.what != "riccati") {
+    throw std::invalid_argument("sdre bench: unknown benchmark '" + o.what +
+                                "': known benchmarks are 'riccati'");
+  }
+  if (o.repetitions < 1) throw std::invalid_argument("--repetitions must be >= 1");
+  if (o.samples < 2) throw std::invalid_argument("--samples must be >= 2");
+  const Series sweep = paper_sweep(o.data, o.samples);
+  nlohmann::json cases = nlohmann::json::array();
+  double slicot_us = 0.0;
+  cases.push_back(time_sb02md(sweep, o.repetitions, &slicot_us));
+  for (const std::string& name : riccati_solver_names()) {
+    for (bool warm : {false, true}) {
+      double us = 0.0;
+      nlohmann::json c = time_backend(name, sweep, warm, o.repetitions, &us);
+      c["ratio_to_sb02md"] = us / slicot_us;
+      cases.push_back(c);
+    }
+  }
+  nlohmann::json scaling = nlohmann::json::array();
+  for (int n : {4, 8, 16, 32, 64, 128}) {
+    const int steps = n <= 16 ? 200 : (n <= 64 ? 20 : 6);
+    const int sweeps = n <= 32 ? 3 : 1;
+    const Series s = random_series(n, steps, 1000u + n);
+    double sl = 0.0;
+    nlohmann::json row = time_sb02md(s, sweeps, &sl);
+    row["n"] = n;
+    scaling.push_back(row);
+    for (const std::string& name : riccati_solver_names()) {
+      for (bool warm : {false, true}) {
+        double us = 0.0;
+        nlohmann::json c = time_backend(name, s, warm, sweeps, &us);
+        c["n"] = n;
+        c["ratio_to_sb02md"] = us / sl;
+        scaling.push_back(c);
+      }
+    }
+  }
+  nlohmann::json out;
+  out["benchmark"] = "riccati";
+  out["problem"] = o.data;
+  out["samples"] = o.samples;
+  out["repetitions"] = o.repetitions;
+  out["settings"] = "RiccatiSettings defaults";
+  out["version"] = kVersion;
+  out["git"] = kGitRevision;
+  out["cases"] = cases;
+  out["scaling"] = scaling;
+  if (o.json) {
+    std::cout << out.dump(2) << "\n";
+    return;
+  }
+  std::cout << "paper SDRE sweep, " << o.samples << " samples x " << o.repetitions
+            << " repetitions (median per solve)\n";
+  for (const nlohmann::json& c : cases) {
+    std::cout << "  " << c["backend"].get<std::string>() << " " << c["mode"].get<std::string>()
+              << ": " << c["median_us"].get<double>() << " us, iterations "
+              << c["iterations_median"].get<double>() << "\n";
+  }
+  std::cout << "scaling (random stabilisable problems)\n";
+  for (const nlohmann::json& c : scaling) {
+    std::cout << "  n=" << c["n"].get<int>() << " " << c["backend"].get<std::string>() << " "
+              << c["mode"].get<std::string>() << ": " << c["median_us"].get<double>() << " us\n";
+  }
+}
+
+}  // namespace
+
+void add_bench_command(CLI::App& app) {
+  auto o = std::make_shared<BenchOptions>();
+  o->data = "data/benchmarks/nakayama2015-printed-sdre.json";  // run from the repository root
+  CLI::App* bench = app.add_subcommand("bench", "Benchmarks: riccati");
+  bench->add_option("what", o->what, "Which benchmark: riccati")->required();
+  bench->add_flag("--json", o->json, "Print JSON");
+  bench->add_option("--repetitions", o->repetitions, "Timed sweeps after one warm-up")
+      ->capture_default_str();
+  bench->add_option("--samples", o->samples, "dq2 samples of the sweep")->capture_default_str();
+  bench->add_option("--problem", o->data, "Benchmark problem file")->capture_default_str();
+  bench->callback([o] { run_bench(*o); });
+}
+
+}  // namespace sdre::cli
