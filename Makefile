@@ -35,3 +35,10 @@ format:
 
 clean:
 	@rm -rf $(BUILD)
+
+# Every experiment of the paper's folder (paper.yaml and its variants), with reports.
+study-nakayama2015: build
+	@for e in experiments/nakayama2015/*.yaml; do \
+	  case $$e in *tune*|*certif*) continue;; esac; \
+	  n=$$(basename $$e .yaml); echo "== $$n"; \
+	  $(BUILD)/bin/sdre run $$e --out $(OUT)/nakayama2015/$$n --force || true; done

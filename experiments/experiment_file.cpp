@@ -146,7 +146,7 @@ ExperimentConfig load_experiment_file(const std::string& path) {
 
   PlantConfig& p = config.plant;
   if (const auto plant = root.optional("plant")) {
-    plant->allow_only({"model", "coriolis", "rtol", "atol", "method", "max_steps", "switching"});
+    plant->allow_only({"model", "coriolis", "rtol", "atol", "method", "max_steps", "switching", "initial_step"});
     if (const auto v = plant->optional("model")) {
       p.model = choice<PlantModel>(*v, {{"nonlinear", PlantModel::kNonlinear},
                                         {"bilinear", PlantModel::kBilinear},
@@ -162,6 +162,10 @@ ExperimentConfig load_experiment_file(const std::string& path) {
     if (const auto v = plant->optional("method")) {
       p.integrator.method =
           choice<OdeMethod>(*v, {{"bdf", OdeMethod::kBdf}, {"adams", OdeMethod::kAdams}});
+    }
+    if (const auto v = plant->optional("initial_step")) {
+      p.integrator.initial_step = v->as_positive();
+      if (p.integrator.initial_step > s.sample_time) v->fail("a first step no longer than the sample time");
     }
     if (const auto v = plant->optional("max_steps")) {
       p.integrator.max_steps = static_cast<std::int64_t>(v->as_positive());
@@ -228,6 +232,7 @@ ExperimentConfig load_experiment_file(const std::string& path) {
         {"method", to_string(p.integrator.method)},
         {"rtol", p.integrator.rtol},
         {"atol", p.integrator.atol},
+        {"initial_step", p.integrator.initial_step},
         {"max_steps", p.integrator.max_steps}}},
       {"nst",
        {{"fitted_range", {nst.fit_min, nst.fit_max}}, {"out_of_range", to_string(nst.policy)}}},

@@ -1,0 +1,57 @@
+#!/usr/bin/python3
+"""The baseline of the loop benchmark: the paper's SDRE loop on the bilinear plant written the way
+a researcher would in Python — SciPy's solve_continuous_are at every sample and SciPy's solve_ivp
+(RK45, rtol 1e-8, atol 1e-10: the tolerances of `sdre run`'s default plant) over each
+zero-order-hold interval.
+
+usage: python_sdre_loop.py MODEL.json [--duration 1.0] [--sample-time 0.001]
+Prints {"seconds": total, "per_sample_us": {"solve": .., "integrate": ..}, "final_dq2": ..}.
+"""
+import argparse
+import json
+import time
+
+import numpy as np
+from scipy.integrate import solve_ivp
+from scipy.linalg import solve_continuous_are
+
+
+def main():
+    p = argparse.ArgumentParser()
+    p.add_argument("model")
+    p.add_argument("--duration", type=float, default=1.0)
+    p.add_argument("--sample-time", type=float, default=1e-3)
+    a = p.parse_args()
+    with open(a.model) as f:
+        m = json.load(f)
+    A, E = np.array(m["A"]), np.array(m["E"])
+    F = [np.array(fi) for fi in m["F"]]
+    n, k = E.shape
+    Q, R = 1e-3 * np.eye(n), 10 * np.eye(k)
+    Rinv = np.linalg.inv(R)
+    x = np.array([0.0, -np.pi / 2, 0.0, 0.0])
+    B = lambda z: E + sum(zi * fi for zi, fi in zip(z, F))
+    steps = int(round(a.duration / a.sample_time))
+    solve_s = integrate_s = 0.0
+    start = time.perf_counter()
+    for step in range(steps + 1):
+        t0 = time.perf_counter()
+        Bx = B(x)
+        X = solve_continuous_are(A, Bx, Q, R)
+        u = -Rinv @ Bx.T @ X @ x
+        solve_s += time.perf_counter() - t0
+        if step == steps:
+            break
+        t0 = time.perf_counter()
+        sol = solve_ivp(lambda t, z: A @ z + B(z) @ u, (0.0, a.sample_time), x, method="RK45",
+                        rtol=1e-8, atol=1e-10)
+        x = sol.y[:, -1]
+        integrate_s += time.perf_counter() - t0
+    total = time.perf_counter() - start
+    samples = steps + 1
+    print(json.dumps({"seconds": total, "per_sample_us": {"solve": 1e6 * solve_s / samples,
+                      "integrate": 1e6 * integrate_s / samples}, "final_dq2": float(x[1])}))
+
+
+if __name__ == "__main__":
+    main()
