@@ -42,3 +42,7 @@ study-nakayama2015: build
 	  case $$e in *tune*|*certif*) continue;; esac; \
 	  n=$$(basename $$e .yaml); echo "== $$n"; \
 	  $(BUILD)/bin/sdre run $$e --out $(OUT)/nakayama2015/$$n --force || true; done
+
+# The issue-4 speed comparison: `sdre run` end to end against the same loop in SciPy.
+bench-loop: build
+	@/usr/bin/python3 benchmarks/compare_python_loop.py $(BUILD)
