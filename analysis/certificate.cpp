@@ -19,13 +19,15 @@ CertificateEvaluator::CertificateEvaluator(const SdlrModel& model, const Eigen::
                                            const Eigen::MatrixXd& r, const std::string& backend)
     : model_(model), q_(q), r_(r), r_inv_(r.inverse()), solver_(make_riccati_solver(backend)) {}
 
-bool CertificateEvaluator::solve(const Eigen::Ref<const Eigen::VectorXd>& x, CertificatePoint& point) {
+bool CertificateEvaluator::solve(const Eigen::Ref<const Eigen::VectorXd>& x,
+                                 CertificatePoint& point) {
   const Eigen::MatrixXd a = model_.A(x);
   const Eigen::MatrixXd b = model_.B(x);
   solver_->solve({a, b, q_, r_}, nullptr, result_);
   point.status = result_.status;
   if (!result_.ok()) {
-    point.detail = to_string(result_.status) + (result_.detail.empty() ? "" : ": " + result_.detail);
+    point.detail =
+        to_string(result_.status) + (result_.detail.empty() ? "" : ": " + result_.detail);
     return false;
   }
   point.X = result_.X;
@@ -35,7 +37,8 @@ bool CertificateEvaluator::solve(const Eigen::Ref<const Eigen::VectorXd>& x, Cer
 
 bool CertificateEvaluator::derivative(const Eigen::Ref<const Eigen::VectorXd>& x,
                                       const Eigen::MatrixXd& X,
-                                      const Eigen::Ref<const Eigen::VectorXd>& v, Eigen::MatrixXd& out) {
+                                      const Eigen::Ref<const Eigen::VectorXd>& v,
+                                      Eigen::MatrixXd& out) {
   const Eigen::Index n = model_.state_size();
   const Eigen::Index m = model_.input_size();
   const Eigen::MatrixXd a = model_.A(x);
@@ -55,9 +58,11 @@ bool CertificateEvaluator::derivative(const Eigen::Ref<const Eigen::VectorXd>& x
   return true;
 }
 
-void CertificateEvaluator::finish(const Eigen::Ref<const Eigen::VectorXd>& x, CertificatePoint& point) {
+void CertificateEvaluator::finish(const Eigen::Ref<const Eigen::VectorXd>& x,
+                                  CertificatePoint& point) {
   if (!derivative(x, point.X, point.xdot, point.Xdot)) {
-    point.detail = "the Lyapunov equation for Ẋ is singular (A − G X has eigenvalues λ_i + λ_j = 0)";
+    point.detail =
+        "the Lyapunov equation for Ẋ is singular (A − G X has eigenvalues λ_i + λ_j = 0)";
     return;
   }
   const Eigen::MatrixXd b = model_.B(x);
@@ -72,7 +77,16 @@ void CertificateEvaluator::finish(const Eigen::Ref<const Eigen::VectorXd>& x, Ce
 CertificatePoint CertificateEvaluator::at(const Eigen::Ref<const Eigen::VectorXd>& x) {
   CertificatePoint point;
   if (!solve(x, point)) return point;
-  point.xdot = model_.A(x) * x - model_.B(x) * (point.K * x);  // the model's closed loop
+  return from_solution(x, point.X, point.K);
+}
+
+CertificatePoint CertificateEvaluator::from_solution(const Eigen::Ref<const Eigen::VectorXd>& x,
+                                                     const Eigen::MatrixXd& X,
+                                                     const Eigen::MatrixXd& K) {
+  CertificatePoint point;
+  point.X = X;
+  point.K = K;
+  point.xdot = model_.A(x) * x - model_.B(x) * (K * x);  // the model's closed loop
   finish(x, point);
   return point;
 }
@@ -87,8 +101,8 @@ CertificatePoint CertificateEvaluator::along(const Eigen::Ref<const Eigen::Vecto
 }
 
 double CertificateEvaluator::lyapunov_rate(const Eigen::Ref<const Eigen::VectorXd>& x,
-                                          const Eigen::MatrixXd& X,
-                                          const Eigen::Ref<const Eigen::VectorXd>& xdot) {
+                                           const Eigen::MatrixXd& X,
+                                           const Eigen::Ref<const Eigen::VectorXd>& xdot) {
   if (!derivative(x, X, xdot, xdot_work_)) return std::numeric_limits<double>::quiet_NaN();
   return x.dot(xdot_work_ * x) + 2.0 * x.dot(X * xdot);
 }

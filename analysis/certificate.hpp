@@ -23,15 +23,15 @@ namespace sdre {
 
 struct CertificatePoint {
   RiccatiStatus status = RiccatiStatus::kSuccess;  // of the SDRE solve at x
-  std::string detail;        // words when something failed
-  Eigen::MatrixXd X;         // X(x)
-  Eigen::MatrixXd K;         // R⁻¹Bᵀ(x)X(x)
-  Eigen::VectorXd xdot;      // the ẋ that Ẋ is taken along
-  Eigen::MatrixXd Xdot;      // Ẋ along xdot
-  Eigen::MatrixXd DeltaX;    // ΔX(x), eq. (2)
-  double V = 0.0;            // xᵀXx
-  double xDx = 0.0;          // xᵀΔXx: the model's V̇
-  double lambda_max = 0.0;   // λ_max(ΔX): < 0 is eq. (5)
+  std::string detail;                              // words when something failed
+  Eigen::MatrixXd X;                               // X(x)
+  Eigen::MatrixXd K;                               // R⁻¹Bᵀ(x)X(x)
+  Eigen::VectorXd xdot;                            // the ẋ that Ẋ is taken along
+  Eigen::MatrixXd Xdot;                            // Ẋ along xdot
+  Eigen::MatrixXd DeltaX;                          // ΔX(x), eq. (2)
+  double V = 0.0;                                  // xᵀXx
+  double xDx = 0.0;                                // xᵀΔXx: the model's V̇
+  double lambda_max = 0.0;                         // λ_max(ΔX): < 0 is eq. (5)
   bool ok() const { return status == RiccatiStatus::kSuccess && detail.empty(); }
 };
 
@@ -44,6 +44,9 @@ class CertificateEvaluator {
   // X(x), and the certificate with ẋ from the model's own closed loop ẋ = A(x)x + B(x)u,
   // u = −K(x)x: the V̇ of Theorem 2.1.
   CertificatePoint at(const Eigen::Ref<const Eigen::VectorXd>& x);
+  // The certificate from a solution already at hand (X = X(x), K = R⁻¹B(x)ᵀX), ẋ of the model.
+  CertificatePoint from_solution(const Eigen::Ref<const Eigen::VectorXd>& x,
+                                 const Eigen::MatrixXd& X, const Eigen::MatrixXd& K);
   // The same with ẋ given (e.g. by a plant): then xᵀΔXx is not V̇ unless ẋ is the model's.
   CertificatePoint along(const Eigen::Ref<const Eigen::VectorXd>& x,
                          const Eigen::Ref<const Eigen::VectorXd>& xdot);

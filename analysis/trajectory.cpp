@@ -31,7 +31,8 @@ std::string Trajectory::csv() const {
   append_columns(out, "u", tendons);
   append_columns(out, "l", tendons);
   append_columns(out, "tension", tendons);
-  out += ",V,solve_us,fallback,residual,iterations\n";
+  out += ",V,solve_us,fallback,residual,iterations";
+  out += has_certificate ? ",Vdot,xDx,lambda_max\n" : "\n";
   out.reserve(out.size() +
               samples.size() * static_cast<std::size_t>(24 * (2 * joints + 3 * tendons + 6)));
   for (const TrajectorySample& s : samples) {
@@ -48,7 +49,14 @@ std::string Trajectory::csv() const {
     }
     out += s.fallback ? ",1," : ",0,";
     append_double(out, s.residual);
-    out += ',' + std::to_string(s.iterations) + '\n';
+    out += ',' + std::to_string(s.iterations);
+    if (has_certificate) {
+      for (double value : {s.vdot, s.xdx, s.lambda_max}) {
+        out += ',';
+        append_double(out, value);
+      }
+    }
+    out += '\n';
   }
   return out;
 }

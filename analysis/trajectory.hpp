@@ -21,14 +21,20 @@ struct TrajectorySample {
   bool fallback = false;  // the gain came from the failure policy, not from this sample's solve
   int slack_tendons = 0;  // tendons with l ≤ 0 (or clipped to zero tension)
   int out_of_range_tendons = 0;
+  // With the certificate on (NaN where it cannot be formed, e.g. at a fallback gain):
+  double vdot = 0.0;  // V̇ = xᵀẊx + 2xᵀXẋ with ẋ from the plant: what really happens
+  double xdx = 0.0;   // xᵀΔX(x)x: the model's V̇ (Theorem 2.1)
+  double lambda_max = 0.0;  // λ_max(ΔX(x)): < 0 is the theorem's condition (eq. 5)
 };
 
 struct Trajectory {
   int joints = 0;
   int tendons = 0;
+  bool has_certificate = false;  // the Vdot, xDx, lambda_max columns are filled
   std::vector<TrajectorySample> samples;
   // Columns t, dq_1..dq_N, dqdot_1..dqdot_N, u_1..u_M, l_1..l_M, tension_1..tension_M, V,
-  // solve_us, fallback, residual, iterations; doubles with 17 significant digits (round trip).
+  // solve_us, fallback, residual, iterations (and Vdot, xDx, lambda_max with the certificate);
+  // doubles with 17 significant digits (round trip).
   std::string csv() const;
 };
 

@@ -9,8 +9,8 @@
 namespace {
 
 sdre::ExperimentConfig paper_config(const std::string& plant, const std::string& backend) {
-  sdre::ExperimentConfig config =
-      sdre::load_experiment_file(std::string(SDRE_SOURCE_DIR) + "/experiments/nakayama2015/" + plant);
+  sdre::ExperimentConfig config = sdre::load_experiment_file(std::string(SDRE_SOURCE_DIR) +
+                                                             "/experiments/nakayama2015/" + plant);
   for (auto& c : config.controllers) c.backend = backend;
   return config;
 }
@@ -37,7 +37,8 @@ void run_loop(benchmark::State& state, const std::string& plant, const std::stri
 
 BENCHMARK_CAPTURE(run_loop, bilinear_newton_kleinman, "bilinear-plant.yaml", "newton-kleinman")
     ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(run_loop, bilinear_schur, "bilinear-plant.yaml", "schur")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(run_loop, bilinear_schur, "bilinear-plant.yaml", "schur")
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(run_loop, nonlinear_newton_kleinman, "paper.yaml", "newton-kleinman")
     ->Unit(benchmark::kMillisecond);
 

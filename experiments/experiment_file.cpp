@@ -146,7 +146,8 @@ ExperimentConfig load_experiment_file(const std::string& path) {
 
   PlantConfig& p = config.plant;
   if (const auto plant = root.optional("plant")) {
-    plant->allow_only({"model", "coriolis", "rtol", "atol", "method", "max_steps", "switching", "initial_step"});
+    plant->allow_only(
+        {"model", "coriolis", "rtol", "atol", "method", "max_steps", "switching", "initial_step"});
     if (const auto v = plant->optional("model")) {
       p.model = choice<PlantModel>(*v, {{"nonlinear", PlantModel::kNonlinear},
                                         {"bilinear", PlantModel::kBilinear},
@@ -165,7 +166,8 @@ ExperimentConfig load_experiment_file(const std::string& path) {
     }
     if (const auto v = plant->optional("initial_step")) {
       p.integrator.initial_step = v->as_positive();
-      if (p.integrator.initial_step > s.sample_time) v->fail("a first step no longer than the sample time");
+      if (p.integrator.initial_step > s.sample_time)
+        v->fail("a first step no longer than the sample time");
     }
     if (const auto v = plant->optional("max_steps")) {
       p.integrator.max_steps = static_cast<std::int64_t>(v->as_positive());

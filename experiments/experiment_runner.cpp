@@ -2,8 +2,10 @@
 
 #include <chrono>
 #include <cstdio>
+#include <limits>
 #include <utility>
 
+#include "analysis/certificate.hpp"
 #include "core/controller.hpp"
 
 namespace sdre {
@@ -110,6 +112,13 @@ ControllerRun run_controller(const ExperimentConfig& config, const ExperimentSet
   const auto steps = static_cast<long>(std::llround(s.duration / s.sample_time));
   run.trajectory.samples.reserve(static_cast<std::size_t>(steps + 1));
   ControlSample control;
+  std::unique_ptr<CertificateEvaluator> certificate;
+  if (options.certificate) {
+    certificate = std::make_unique<CertificateEvaluator>(
+        setup.model, controller_config.Q, controller_config.R, controller_config.backend);
+    run.trajectory.has_certificate = true;
+  }
+  Eigen::VectorXd xdot_plant(n);
   const auto start = Clock::now();
   for (long k = 0; k <= steps; ++k) {
     const double t = static_cast<double>(k) * s.sample_time;
@@ -138,6 +147,25 @@ ControllerRun run_controller(const ExperimentConfig& config, const ExperimentSet
     sample.residual = control.residual;
     sample.iterations = control.iterations;
     sample.fallback = control.fallback;
+    if (certificate) {
+      plant.rhs(x, control.u, xdot_plant);
+      if (controller_config.kind == ControllerKind::kLqr) {
+        const CertificatePoint point =
+            fixed_gain_certificate(setup.model, controller->X(), controller->K(), x);
+        sample.xdx = point.xDx;
+        sample.lambda_max = point.lambda_max;
+        sample.vdot = 2.0 * x.dot(controller->X() * xdot_plant);
+      } else if (!control.fallback) {
+        const CertificatePoint point =
+            certificate->from_solution(x, controller->X(), controller->K());
+        sample.xdx = point.ok() ? point.xDx : std::numeric_limits<double>::quiet_NaN();
+        sample.lambda_max =
+            point.ok() ? point.lambda_max : std::numeric_limits<double>::quiet_NaN();
+        sample.vdot = certificate->lyapunov_rate(x, controller->X(), xdot_plant);
+      } else {  // a held or LQR gain is not X(x): Theorem 2.1 says nothing there
+        sample.xdx = sample.lambda_max = sample.vdot = std::numeric_limits<double>::quiet_NaN();
+      }
+    }
     run.trajectory.samples.push_back(std::move(sample));
     run.timing.record_s += seconds_since(phase);
 

@@ -52,6 +52,7 @@ struct ControllerRun {
 struct RunOptions {
   bool progress = false;                    // a progress line on stderr
   const std::atomic<bool>* stop = nullptr;  // set (e.g. by SIGINT) to stop after this sample
+  bool certificate = false;  // record V̇ (plant), xᵀΔXx (model) and λ_max(ΔX) at every sample
 };
 
 ControllerRun run_controller(const ExperimentConfig& config, const ExperimentSetup& setup,

@@ -26,6 +26,7 @@ struct RunCommandOptions {
   bool force = false;
   bool quiet = false;
   bool no_report = false;
+  bool certificate = false;
 };
 
 void run(const RunCommandOptions& options) {
@@ -39,6 +40,7 @@ void run(const RunCommandOptions& options) {
   RunOptions run_options;
   run_options.progress = !options.quiet && isatty(STDERR_FILENO);
   run_options.stop = &g_stop;
+  run_options.certificate = options.certificate;
 
   std::vector<ControllerRun> runs;
   RunStatus status = RunStatus::kComplete;
@@ -98,6 +100,8 @@ void add_run_command(CLI::App& app) {
   cmd->add_option("--out", options->out, "Output directory")->required();
   cmd->add_flag("--force", options->force, "Overwrite the results in an existing output directory");
   cmd->add_flag("--quiet", options->quiet, "No progress or summary on the terminal");
+  cmd->add_flag("--certificate", options->certificate,
+                "Also record Vdot (plant), xDx and lambda_max(DeltaX) (model) per sample");
   cmd->add_flag("--no-report", options->no_report,
                 "Write the data only, no figures or report.html");
   cmd->callback([options] { run(*options); });

@@ -132,3 +132,43 @@ TEST_CASE("runner: an integrator failure stops the run with the time and the rea
   CHECK(run.trajectory.samples.size() < 500);
   CHECK(run.trajectory.samples.back().x.allFinite());  // nothing after the failure was recorded
 }
+
+TEST_CASE("runner: certificate columns — V̇ of the plant and xᵀΔXx of the model",
+          "[runner][certificate]") {
+  const sdre::test::TempDir dir;
+  sdre::RunOptions options;
+  options.certificate = true;
+  for (const std::string plant : {"bilinear", "nonlinear"}) {
+    const auto config =
+        sdre::load_experiment_file(dir.write("e.yaml", experiment_text(plant, "0.2")));
+    const auto setup = sdre::make_experiment_setup(config);
+    for (const auto& controller : config.controllers) {
+      const auto run = sdre::run_controller(config, setup, controller, options);
+      REQUIRE(run.status == sdre::RunStatus::kComplete);
+      REQUIRE(run.trajectory.has_certificate);
+      double gap = 0.0, scale = 0.0;
+      for (const auto& s : run.trajectory.samples) {
+        REQUIRE(std::isfinite(s.vdot));
+        gap = std::max(gap, std::abs(s.vdot - s.xdx));
+        scale = std::max(scale, std::abs(s.xdx));
+        CHECK(s.lambda_max * s.x.squaredNorm() >= s.xdx - 1e-9 * scale);
+      }
+      INFO(plant << " " << controller.name << ": max |V̇ − xᵀΔXx| = " << gap << " of " << scale);
+      if (plant == "bilinear") {
+        CHECK(gap < 1e-9 * scale);  // the model is the plant: they coincide
+      } else {
+        CHECK(gap > 1e-3 * scale);  // the modelling error the paper's section 5 observes
+      }
+      // V̇ integrates to the change of V between samples only approximately (V̇ is sampled and
+      // the input is held), but the sign of the decrease over the run must agree.
+      CHECK(run.trajectory.samples.back().lyapunov < run.trajectory.samples.front().lyapunov);
+    }
+  }
+  const std::string csv = [&] {
+    const auto config =
+        sdre::load_experiment_file(dir.write("e.yaml", experiment_text("bilinear", "0.01")));
+    const auto setup = sdre::make_experiment_setup(config);
+    return sdre::run_controller(config, setup, config.controllers[0], options).trajectory.csv();
+  }();
+  CHECK_THAT(csv.substr(0, csv.find('\n')), Catch::EndsWith(",Vdot,xDx,lambda_max"));
+}

@@ -55,21 +55,23 @@ TEST_CASE("SDRE loop on the bilinear plant matches SciPy + RK4 and is backend-ag
   // Backend-agnostic (issue target 1e-8 rad).
   double backend_gap = 0.0;
   for (std::size_t k = 0; k < schur.trajectory.samples.size(); ++k) {
-    backend_gap = std::max(backend_gap, (schur.trajectory.samples[k].x - nk.trajectory.samples[k].x)
-                                            .head(2).cwiseAbs().maxCoeff());
+    backend_gap = std::max(
+        backend_gap,
+        (schur.trajectory.samples[k].x - nk.trajectory.samples[k].x).head(2).cwiseAbs().maxCoeff());
   }
   CHECK(backend_gap < 1e-8);
 
   // The independent reference (target 1e-5 rad; RK4 with 50 substeps is accurate to ~1e-10).
-  const auto model = sdre::test::run_sdre("model --json " +
-                                          sdre::test::source_path("data/arms/nakayama2015-printed.yaml"));
+  const auto model = sdre::test::run_sdre(
+      "model --json " + sdre::test::source_path("data/arms/nakayama2015-printed.yaml"));
   REQUIRE(model.exit_code == 0);
   const std::string model_path = dir.write("model.json", model.output);
   const std::string command = std::string(SDRE_SYSTEM_PYTHON) + " " +
-                              sdre::test::source_path("tests/reference/sampled_data_loop.py") + " " +
-                              model_path +
+                              sdre::test::source_path("tests/reference/sampled_data_loop.py") +
+                              " " + model_path +
                               " --kind sdre --q 0.001 --r 10 --x0 0,-1.5707963267948966,0,0"
-                              " --duration 1 --sample-time 0.001 > " + dir.path("reference.csv");
+                              " --duration 1 --sample-time 0.001 > " +
+                              dir.path("reference.csv");
   REQUIRE(std::system(command.c_str()) == 0);
   std::ifstream in(dir.path("reference.csv"));
   std::stringstream text;
