@@ -1,6 +1,7 @@
 #include "experiments/experiment_file.hpp"
 
 #include <Eigen/Dense>
+#include <cmath>
 #include <filesystem>
 #include <numbers>
 #include <set>
@@ -92,11 +93,112 @@ nlohmann::json weight_json(const Eigen::MatrixXd& w) {
   return matrix_to_json(w);
 }
 
+RegionAxis region_axis(const YamlValue& bounds_value, const std::string& key, Eigen::Index joints) {
+  RegionAxis axis;
+  axis.key = key;
+  // <dq|dqdot>_<joint>[_deg | _deg_s]
+  std::string rest = key;
+  std::string unit;
+  for (const char* suffix : {"_deg_s", "_deg"}) {
+    const std::string sfx(suffix);
+    if (rest.size() > sfx.size() && rest.compare(rest.size() - sfx.size(), sfx.size(), sfx) == 0) {
+      unit = sfx;
+      rest.resize(rest.size() - sfx.size());
+      break;
+    }
+  }
+  const bool rate = rest.rfind("dqdot_", 0) == 0;
+  const bool angle = !rate && rest.rfind("dq_", 0) == 0;
+  const std::string number = rest.substr(rate ? 6 : 3);
+  int joint = 0;
+  try {
+    std::size_t used = 0;
+    joint = std::stoi(number, &used);
+    if (used != number.size()) joint = 0;
+  } catch (const std::exception&) {
+    joint = 0;
+  }
+  const bool unit_ok = unit.empty() || (angle && unit == "_deg") || (rate && unit == "_deg_s");
+  if ((!rate && !angle) || joint < 1 || joint > joints || !unit_ok) {
+    throw std::invalid_argument(bounds_value.where() + ": unknown state '" + key +
+                                "': expected dq_<j> [rad], dq_<j>_deg, dqdot_<j> [rad/s] or "
+                                "dqdot_<j>_deg_s with j in 1.." +
+                                std::to_string(joints));
+  }
+  axis.state = (rate ? "dqdot_" : "dq_") + std::to_string(joint);
+  axis.index = (rate ? static_cast<int>(joints) : 0) + joint - 1;
+  axis.to_si = unit.empty() ? 1.0 : kDeg;
+  const std::string symbol = rate ? "Δq̇_" : "Δq_";
+  axis.label = symbol + std::to_string(joint) + " [" +
+               (unit.empty() ? (rate ? "rad/s" : "rad") : (rate ? "deg/s" : "deg")) + "]";
+  const std::vector<double> b = bounds_value.as_vector();
+  if (b.size() != 2 || !(b[0] < b[1]))
+    bounds_value.fail("a non-empty interval [lower, upper] with lower < upper");
+  axis.lower = b[0];
+  axis.upper = b[1];
+  return axis;
+}
+
+CertificateConfig load_certificate_section(const YamlValue& section, Eigen::Index joints,
+                                           const std::vector<ControllerConfig>& controllers) {
+  section.allow_only({"region", "grid", "multistart", "controller"});
+  CertificateConfig c;
+  c.present = true;
+  const YamlValue region = section.required("region");
+  if (!region.is_map() || region.size_of_map() == 0)
+    region.fail("a mapping of state names to [lower, upper]");
+  for (const std::string& key : region.keys()) {
+    const RegionAxis axis = region_axis(region.required(key), key, joints);
+    for (const RegionAxis& other : c.axes) {
+      if (other.index == axis.index) region.required(key).fail("a state not already in the box");
+    }
+    c.axes.push_back(axis);
+  }
+  if (const auto grid = section.optional("grid")) {
+    const std::vector<double> g = grid->as_vector();
+    if (g.size() != c.axes.size())
+      grid->fail("one point count per state of the region (" + std::to_string(c.axes.size()) + ")");
+    for (double v : g) {
+      if (v < 2 || v > 2001 || v != std::floor(v))
+        grid->fail("whole numbers of points in [2, 2001]");
+      c.grid.push_back(static_cast<int>(v));
+    }
+  } else {
+    c.grid.assign(c.axes.size(), c.axes.size() <= 2 ? 101 : 11);
+  }
+  double points = 1;
+  for (int g : c.grid) points *= g;
+  if (points > 4e6) section.fail("a grid of at most 4 million points");
+  if (const auto v = section.optional("multistart")) {
+    const double starts = v->as_double();
+    if (starts < 0 || starts > 1000 || starts != std::floor(starts))
+      v->fail("a whole number of starts in [0, 1000]");
+    c.multistart = static_cast<int>(starts);
+  }
+  if (const auto v = section.optional("controller")) {
+    c.controller = v->as_string();
+    bool found = false;
+    for (const auto& cc : controllers)
+      found = found || (cc.name == c.controller && cc.kind == ControllerKind::kSdre);
+    if (!found) v->fail("the name of an SDRE controller of this experiment");
+  } else {
+    for (const auto& cc : controllers) {
+      if (cc.kind == ControllerKind::kSdre) {
+        c.controller = cc.name;
+        break;
+      }
+    }
+    if (c.controller.empty())
+      section.fail("an experiment with at least one SDRE controller to certify");
+  }
+  return c;
+}
+
 }  // namespace
 
 ExperimentConfig load_experiment_file(const std::string& path) {
   const YamlValue root = load_yaml_file(path);
-  root.allow_only({"arm", "scenario", "plant", "controllers"});
+  root.allow_only({"arm", "scenario", "plant", "controllers", "certificate"});
   ExperimentConfig config;
   config.path = path;
 
@@ -200,6 +302,10 @@ ExperimentConfig load_experiment_file(const std::string& path) {
     }
     if (const auto v = c.optional("warm_start")) cc.warm_start = v->as_bool();
     config.controllers.push_back(std::move(cc));
+  }
+
+  if (const auto certificate = root.optional("certificate")) {
+    config.certificate = load_certificate_section(*certificate, n, config.controllers);
   }
 
   // The configuration as it will run, every default filled in.

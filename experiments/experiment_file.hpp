@@ -55,6 +55,27 @@ struct ControllerConfig {
   bool warm_start = true;  // SDRE: warm-start each solve from the previous sample's X
 };
 
+// One axis of the certificate's box: a named state (dq_i, dqdot_i) in the unit its key names
+// (dq_2_deg: degrees, dqdot_2_deg_s: degrees per second, dq_2: rad, dqdot_2: rad/s).
+struct RegionAxis {
+  std::string key;                  // as written, e.g. "dq_2_deg"
+  std::string state;                // e.g. "dq_2"
+  int index = 0;                    // in x = [Δq; Δq']
+  double to_si = 1.0;               // multiply a value in the key's unit to get SI
+  std::string label;                // e.g. "Δq_2 [deg]"
+  double lower = 0.0, upper = 0.0;  // in the key's unit
+};
+
+// The `certificate:` section: a box over named states (the others held at zero), its grid and
+// the multistart search of the worst point.
+struct CertificateConfig {
+  bool present = false;
+  std::vector<RegionAxis> axes;
+  std::vector<int> grid;   // points per axis; default 101 (1-2 axes) or 11 (more)
+  int multistart = 8;      // Ipopt starts seeded from the grid's worst points
+  std::string controller;  // the SDRE controller certified; default the first SDRE one
+};
+
 struct ExperimentConfig {
   std::string path;      // the experiment file
   std::string arm_path;  // resolved
@@ -62,6 +83,7 @@ struct ExperimentConfig {
   ScenarioConfig scenario;
   PlantConfig plant;
   std::vector<ControllerConfig> controllers;
+  CertificateConfig certificate;
   nlohmann::json resolved;  // the configuration as run, for the results files
 };
 

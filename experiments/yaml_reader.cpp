@@ -65,6 +65,15 @@ std::optional<YamlValue> YamlValue::optional(const std::string& key) const {
   return required(key);
 }
 
+std::vector<std::string> YamlValue::keys() const {
+  if (!node_.IsMap()) fail("a mapping");
+  std::vector<std::string> out;
+  for (const auto& entry : node_) out.push_back(entry.first.as<std::string>());
+  return out;
+}
+
+std::size_t YamlValue::size_of_map() const { return node_.IsMap() ? node_.size() : 0; }
+
 std::size_t YamlValue::size() const {
   if (!node_.IsSequence()) fail("a list");
   return node_.size();

@@ -29,6 +29,8 @@ class YamlValue {
   bool has(const std::string& key) const;
   YamlValue required(const std::string& key) const;
   std::optional<YamlValue> optional(const std::string& key) const;
+  std::vector<std::string> keys() const;  // of a mapping, in file order
+  std::size_t size_of_map() const;
 
   // Sequence access.
   std::size_t size() const;

@@ -80,3 +80,55 @@ TEST_CASE("experiment file: bad input names the key and the line", "[experiment-
              Catch::Contains("key 'arm'") && Catch::Contains("no such file"));
   CHECK_THAT(load_error("controllers:", "controlers:"), Catch::Contains("one of the keys"));
 }
+
+TEST_CASE("experiment file: the certificate section", "[experiment-file][certificate]") {
+  const std::string base =
+      "arm: " + sdre::test::source_path("data/arms/nakayama2015-printed.yaml") +
+      "\nscenario: {q_initial_deg: [-45, 0], duration: 0.1}\ncontrollers:\n"
+      "  - {name: S, kind: sdre, Q: 0.001, R: 10}\n";
+  const sdre::test::TempDir dir;
+  auto load = [&](const std::string& certificate) {
+    return sdre::load_experiment_file(dir.write("c.yaml", base + certificate));
+  };
+  auto error = [&](const std::string& certificate) -> std::string {
+    try {
+      load(certificate);
+    } catch (const std::invalid_argument& e) {
+      return e.what();
+    }
+    return "no error";
+  };
+  const auto config = load(
+      "certificate:\n  region: {dq_2_deg: [-90, 45], dqdot_2_deg_s: [-3000, 3000]}\n  grid: [181, "
+      "121]\n");
+  REQUIRE(config.certificate.present);
+  REQUIRE(config.certificate.axes.size() == 2);
+  CHECK(config.certificate.axes[0].index == 1);
+  CHECK(config.certificate.axes[1].index == 3);
+  CHECK(config.certificate.axes[1].to_si == Approx(M_PI / 180));
+  CHECK(config.certificate.grid == std::vector<int>{181, 121});
+  CHECK(config.certificate.controller == "S");
+  CHECK(config.certificate.multistart == 8);
+  CHECK(load("certificate:\n  region: {dq_1: [-0.1, 0.1]}\n").certificate.grid ==
+        std::vector<int>{101});
+
+  CHECK_THAT(error("certificate:\n  region: {dq_2_deg: [10, -10]}\n"),
+             Catch::Contains("lower < upper"));
+  CHECK_THAT(error("certificate:\n  region: {dq_2_deg: [0, 0]}\n"),
+             Catch::Contains("non-empty interval"));
+  CHECK_THAT(error("certificate:\n  region: {dq_3_deg: [-1, 1]}\n"),
+             Catch::Contains("unknown state 'dq_3_deg'") && Catch::Contains("j in 1..2"));
+  CHECK_THAT(error("certificate:\n  region: {theta_1: [-1, 1]}\n"),
+             Catch::Contains("unknown state 'theta_1'"));
+  CHECK_THAT(error("certificate:\n  region: {dq_1_deg_s: [-1, 1]}\n"),
+             Catch::Contains("unknown state"));
+  CHECK_THAT(error("certificate:\n  region: {}\n"), Catch::Contains("a mapping of state names"));
+  CHECK_THAT(error("certificate:\n  region: {dq_1: [-1, 1]}\n  grid: [10, 10]\n"),
+             Catch::Contains("one point count per state"));
+  CHECK_THAT(error("certificate:\n  region: {dq_1: [-1, 1], dq_1_deg: [-1, 1]}\n"),
+             Catch::Contains("not already in the box"));
+  CHECK_THAT(error("certificate:\n  region: {dq_1: [-1, 1]}\n  controller: LQR\n"),
+             Catch::Contains("SDRE controller"));
+  CHECK_THAT(error("certificate:\n  regoin: {dq_1: [-1, 1]}\n"),
+             Catch::Contains("one of the keys"));
+}
