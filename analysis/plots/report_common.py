@@ -93,7 +93,11 @@ def log_decades(values):
     return math.log10(v.max() / v.min()) if v.min() > 0 else None
 
 
-def draw_lyapunov(figs, controllers, trajs):
+def draw_lyapunov(figs, controllers, trajs, indices=None):
+    """Figs. 6-7: V over 0-0.1 s and 0.1 s-end. indices[k] is the colour slot of controllers[k]
+    (default: its position), so a report drawing a subset keeps each controller's colour."""
+    if indices is None:
+        indices = range(len(controllers))
     t_end = max(tr["t"][-1] for tr in trajs)
     windows = [(0.0, min(V_SPLIT_S, t_end), "early", "fig. 6")]
     if t_end > V_SPLIT_S:
@@ -101,7 +105,7 @@ def draw_lyapunov(figs, controllers, trajs):
     for lo, hi, stem, ref in windows:
         fig, ax = figs.plt.subplots(figsize=(6.2, 3.4))
         shown = []
-        for i, (c, tr) in enumerate(zip(controllers, trajs)):
+        for i, c, tr in zip(indices, controllers, trajs):
             w = window(tr["t"], lo, hi)
             if w.any():
                 ax.plot(tr["t"][w], tr["V"][w], label=c["name"], **controller_line(i))
