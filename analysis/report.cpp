@@ -1,5 +1,7 @@
 #include "analysis/report.hpp"
 
+#include "analysis/certificate_report.hpp"  // detail::launch_report_script, shared
+
 #include <fcntl.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -84,37 +86,53 @@ std::string run_report_script() {
   return (std::filesystem::path(SDRE_SOURCE_DIR) / "analysis" / "plots" / "run_report.py").string();
 }
 
-ReportResult write_run_report(const std::string& run_dir) {
+namespace detail {
+
+ReportResult launch_report_script(const std::string& script, const std::string& dir,
+                               const std::string& html_name, const std::string& prefix) noexcept {
   ReportResult report;
-  const std::string script = run_report_script();
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(script, ec)) {
-    report.message = "report: the plotting script " + script + " is missing";
-    return report;
-  }
-  const ProcessResult run = run_capturing_stderr({SDRE_SYSTEM_PYTHON, script, run_dir});
-  report.message = trimmed(run.stderr_text);
-  if (!run.started) {
-    report.message = "report: " + run.error;
-    return report;
-  }
-  if (run.exit_code != 0) {
-    if (report.message.empty()) {
-      report.message =
-          run.signal != 0
-              ? "report: " + script + " was killed by signal " + std::to_string(run.signal)
-              : "report: " + script + " exited with code " + std::to_string(run.exit_code);
+  try {
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(script, ec)) {
+      report.message = prefix + ": the plotting script " + script + " is missing";
+      return report;
     }
-    return report;
+    const ProcessResult run = run_capturing_stderr({SDRE_SYSTEM_PYTHON, script, dir});
+    report.message = trimmed(run.stderr_text);
+    if (!run.started) {
+      report.message = prefix + ": " + run.error;
+      return report;
+    }
+    if (run.exit_code != 0) {
+      if (report.message.empty()) {
+        report.message =
+            run.signal != 0
+                ? prefix + ": " + script + " was killed by signal " + std::to_string(run.signal)
+                : prefix + ": " + script + " exited with code " + std::to_string(run.exit_code);
+      }
+      return report;
+    }
+    const std::filesystem::path html = std::filesystem::path(dir) / html_name;
+    if (!std::filesystem::is_regular_file(html, ec)) {
+      report.message = prefix + ": " + script + " succeeded but wrote no " + html.string();
+      return report;
+    }
+    report.ok = true;
+    report.html_path = html.string();
+  } catch (...) {  // only allocation can throw here: still a status
+    report = ReportResult{};
+    try {
+      report.message = prefix + ": out of memory while running " + script;
+    } catch (...) {
+    }
   }
-  const std::filesystem::path html = std::filesystem::path(run_dir) / "report.html";
-  if (!std::filesystem::is_regular_file(html, ec)) {
-    report.message = "report: " + script + " succeeded but wrote no " + html.string();
-    return report;
-  }
-  report.ok = true;
-  report.html_path = html.string();
   return report;
+}
+
+}  // namespace detail
+
+ReportResult write_run_report(const std::string& run_dir) {
+  return detail::launch_report_script(run_report_script(), run_dir, "report.html", "report");
 }
 
 std::string html_escape(const std::string& text) {

@@ -1,0 +1,32 @@
+#pragma once
+// The report of one `sdre certify`: the stability certificate of Theorem 2.1 (ΔX < 0, eq. 5,
+// V = xᵀX(x)x, V̇ = xᵀΔX(x)x) in figures and words, drawn by
+// analysis/plots/certificate_report.py from DIR/certificate.json into DIR/figures/*.{png,svg}
+// and a self-contained DIR/certificate.html.
+//
+// Like the run report, a failed report is a status, never an exception: the certificate data is
+// valid whatever happens to the plots.
+#include <string>
+
+#include "analysis/report.hpp"
+
+namespace sdre {
+
+// Runs SDRE_SYSTEM_PYTHON on certificate_report_script() with dir as its only argument (no
+// shell). ok when dir/certificate.html was written; message is the script's stderr otherwise
+// (it names the file and key when certificate.json is missing or garbled).
+ReportResult write_certificate_report(const std::string& dir);
+
+// The script write_certificate_report runs.
+std::string certificate_report_script();
+
+namespace detail {
+
+// The launcher both reports share (defined in report.cpp): runs SDRE_SYSTEM_PYTHON on script
+// with dir as its argument via posix_spawn, then checks that dir/html_name exists. Messages
+// that are not the script's own start with "<prefix>: ". Never throws.
+ReportResult launch_report_script(const std::string& script, const std::string& dir,
+                               const std::string& html_name, const std::string& prefix) noexcept;
+
+}  // namespace detail
+}  // namespace sdre
