@@ -507,7 +507,8 @@ def draw_region_map(figs, region, names, indices, trajs, field, stem, title, sym
               f"{caption_quantity or quantity} over the {region['grid'][0]} × {region['grid'][1]} grid of the box, "
               f"on a diverging scale centred at 0 (each sign scaled to its own extreme), hatched "
               f"where positive, with the zero contour, the worst state found (star), the initial "
-              f"state (circle) and each run's path{out}. {extra_caption} This is {kind}.")
+              f"state (circle) and each run's path{out}. Each cell is one grid point; the zero "
+              f"contour is interpolated between them. {extra_caption} This is {kind}.")
 
 
 def draw_region_curves(figs, region):
