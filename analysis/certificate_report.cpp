@@ -11,7 +11,7 @@ std::string certificate_report_script() {
 
 ReportResult write_certificate_report(const std::string& dir) {
   return detail::launch_report_script(certificate_report_script(), dir, "certificate.html",
-                                   "certificate report");
+                                      "certificate report");
 }
 
 }  // namespace sdre

@@ -26,7 +26,7 @@ namespace detail {
 // with dir as its argument via posix_spawn, then checks that dir/html_name exists. Messages
 // that are not the script's own start with "<prefix>: ". Never throws.
 ReportResult launch_report_script(const std::string& script, const std::string& dir,
-                               const std::string& html_name, const std::string& prefix) noexcept;
+                                  const std::string& html_name, const std::string& prefix) noexcept;
 
 }  // namespace detail
 }  // namespace sdre

@@ -1,7 +1,5 @@
 #include "analysis/report.hpp"
 
-#include "analysis/certificate_report.hpp"  // detail::launch_report_script, shared
-
 #include <fcntl.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -12,6 +10,8 @@
 #include <cstring>
 #include <filesystem>
 #include <vector>
+
+#include "analysis/certificate_report.hpp"  // detail::launch_report_script, shared
 
 extern char** environ;
 
@@ -89,7 +89,8 @@ std::string run_report_script() {
 namespace detail {
 
 ReportResult launch_report_script(const std::string& script, const std::string& dir,
-                               const std::string& html_name, const std::string& prefix) noexcept {
+                                  const std::string& html_name,
+                                  const std::string& prefix) noexcept {
   ReportResult report;
   try {
     std::error_code ec;

@@ -38,7 +38,8 @@ json trajectory(double damping, double omega, double margin) {
     const double s = k / (kSamples - 1.0);
     const double decay = std::exp(-damping * omega * s);
     const double dq = -90.0 * decay * std::cos(omega * s);
-    const double dqdot = 90.0 * omega * decay * (std::sin(omega * s) + damping * std::cos(omega * s));
+    const double dqdot =
+        90.0 * omega * decay * (std::sin(omega * s) + damping * std::cos(omega * s));
     const double value = 3e-4 * dq * dq + 1e-7 * dqdot * dqdot;
     const double model = -2.0 * damping * omega * value + (s < 0.05 ? 30.0 * value : 0.0);
     t.push_back(s);
@@ -49,8 +50,12 @@ json trajectory(double damping, double omega, double margin) {
     q.push_back(dq);
     qdot.push_back(dqdot);
   }
-  return {{"t", t},     {"V", v},           {"Vdot", vdot},
-          {"xDx", xdx}, {"lambda_max", lam}, {"named", json::array({q, qdot})}};
+  return {{"t", t},
+          {"V", v},
+          {"Vdot", vdot},
+          {"xDx", xdx},
+          {"lambda_max", lam},
+          {"named", json::array({q, qdot})}};
 }
 
 // certificate.json with two controllers; margin > 0.3 + 8 makes ΔX < 0 on the whole box.
@@ -73,54 +78,58 @@ json certificate(const std::string& status, double margin, bool exact) {
     dec.push_back(dec_row);
   }
   const double worst = lambda_max(45.0, 3000.0, margin);
-  return {
-      {"status", status},
-      {"reason", status == "complete" ? "" : "stopped by SIGINT during the worst-case search"},
-      {"experiment",
-       {{"arm", "data/arms/nakayama2015.yaml"},
-        {"arm_name", "nakayama2015"},
-        {"scenario", {{"q_initial_deg", {-45, 0}}, {"q_target_deg", {-45, 90}},
-                      {"duration", 1.0}, {"sample_time", 0.001}}},
-        {"plant", {{"model", "nonlinear"}}},
-        {"controllers", json::array({{{"name", "SDRE"}}, {{"name", "LQR<ref>"}}})}}},
-      {"versions", {{"sdre", "0.1.0"}, {"eigen", "3.4.0"}}},
-      {"git_revision", "0123456789ab"},
-      {"controller", "SDRE"},
-      {"backend", "newton-kleinman"},
-      {"Q", {{1e-3, 0, 0, 0}, {0, 1e-3, 0, 0}, {0, 0, 1e-3, 0}, {0, 0, 0, 1e-3}}},
-      {"R", {{10, 0}, {0, 10}}},
-      {"region",
-       {{"states", {"dq_2", "dqdot_2"}},
-        {"labels", {"Δq₂ [deg]", "Δq̇₂ [deg/s]"}},
-        {"bounds", {{-90, 45}, {-3000, 3000}}},
-        {"grid", {kGrid0, kGrid1}},
-        {"axes", {axis0, axis1}},
-        {"lambda_max", lam},
-        {"normalised_decrease", dec},
-        {"exact", exact},
-        {"exact_reason", exact ? "X depends on dq_2 only and ẋ of dq_2 is dqdot_2: ΔX depends "
-                                 "on (dq_2, dqdot_2) only, so the λ_max map is exact"
-                               : "ΔX depends on all four states: the map is a slice with "
-                                 "dq_1 and dqdot_1 at zero"},
-        {"worst_lambda_max", worst},
-        {"worst_state", {0.0, 0.785, 0.0, 52.4}},
-        {"worst_state_named", {45, 3000}},
-        {"worst_search", {{"method", "grid + Ipopt multistart (8 starts)"},
-                          {"status", "converged"}, {"kkt_error", 1e-9},
-                          {"improved_on_grid_by", 0.0}}},
-        {"worst_decrease", 0.5 * worst - 0.2},
-        {"worst_decrease_state_named", {45, 3000}},
-        {"certified_fraction", certified / double(kGrid0 * kGrid1)},
-        {"decrease_fraction", 0.97},
-        {"roa_level", 0.42},
-        {"roa_resolution", "21 × 15 grid over the box; other states at zero"},
-        {"initial_state_V", 0.634},
-        {"initial_state_named", {-90, 0}}}},
-      {"well_posedness",
-       {{"min_closed_loop_margin", 1.2}, {"max_x_condition", 3e5}, {"unsolved_points", 0}}},
-      {"trajectories",
-       {{"SDRE", trajectory(0.25, 18.0, margin)}, {"LQR<ref>", trajectory(0.5, 12.0, margin)}}},
-      {"caveats", {"The NST curve is extrapolated beyond its fitted range."}}};
+  return {{"status", status},
+          {"reason", status == "complete" ? "" : "stopped by SIGINT during the worst-case search"},
+          {"experiment",
+           {{"arm", "data/arms/nakayama2015.yaml"},
+            {"arm_name", "nakayama2015"},
+            {"scenario",
+             {{"q_initial_deg", {-45, 0}},
+              {"q_target_deg", {-45, 90}},
+              {"duration", 1.0},
+              {"sample_time", 0.001}}},
+            {"plant", {{"model", "nonlinear"}}},
+            {"controllers", json::array({{{"name", "SDRE"}}, {{"name", "LQR<ref>"}}})}}},
+          {"versions", {{"sdre", "0.1.0"}, {"eigen", "3.4.0"}}},
+          {"git_revision", "0123456789ab"},
+          {"controller", "SDRE"},
+          {"backend", "newton-kleinman"},
+          {"Q", {{1e-3, 0, 0, 0}, {0, 1e-3, 0, 0}, {0, 0, 1e-3, 0}, {0, 0, 0, 1e-3}}},
+          {"R", {{10, 0}, {0, 10}}},
+          {"region",
+           {{"states", {"dq_2", "dqdot_2"}},
+            {"labels", {"Δq₂ [deg]", "Δq̇₂ [deg/s]"}},
+            {"bounds", {{-90, 45}, {-3000, 3000}}},
+            {"grid", {kGrid0, kGrid1}},
+            {"axes", {axis0, axis1}},
+            {"lambda_max", lam},
+            {"normalised_decrease", dec},
+            {"exact", exact},
+            {"exact_reason", exact ? "X depends on dq_2 only and ẋ of dq_2 is dqdot_2: ΔX depends "
+                                     "on (dq_2, dqdot_2) only, so the λ_max map is exact"
+                                   : "ΔX depends on all four states: the map is a slice with "
+                                     "dq_1 and dqdot_1 at zero"},
+            {"worst_lambda_max", worst},
+            {"worst_state", {0.0, 0.785, 0.0, 52.4}},
+            {"worst_state_named", {45, 3000}},
+            {"worst_search",
+             {{"method", "grid + Ipopt multistart (8 starts)"},
+              {"status", "converged"},
+              {"kkt_error", 1e-9},
+              {"improved_on_grid_by", 0.0}}},
+            {"worst_decrease", 0.5 * worst - 0.2},
+            {"worst_decrease_state_named", {45, 3000}},
+            {"certified_fraction", certified / double(kGrid0 * kGrid1)},
+            {"decrease_fraction", 0.97},
+            {"roa_level", 0.42},
+            {"roa_resolution", "21 × 15 grid over the box; other states at zero"},
+            {"initial_state_V", 0.634},
+            {"initial_state_named", {-90, 0}}}},
+          {"well_posedness",
+           {{"min_closed_loop_margin", 1.2}, {"max_x_condition", 3e5}, {"unsolved_points", 0}}},
+          {"trajectories",
+           {{"SDRE", trajectory(0.25, 18.0, margin)}, {"LQR<ref>", trajectory(0.5, 12.0, margin)}}},
+          {"caveats", {"The NST curve is extrapolated beyond its fitted range."}}};
 }
 
 void write(const sdre::test::TempDir& dir, const json& cert) {
@@ -185,8 +194,8 @@ TEST_CASE("write_certificate_report: no violation on a sliced box supports, does
   CHECK_THAT(html, Catch::Contains("No violation of ΔX &lt; 0 found on the grid and by the search "
                                    "in the box") &&
                        Catch::Contains("it does not prove it (sampled/searched, not verified)"));
-  CHECK_THAT(html, Catch::Contains("<b>a slice</b>") &&
-                       Catch::Contains("dq_1 and dqdot_1 at zero"));
+  CHECK_THAT(html,
+             Catch::Contains("<b>a slice</b>") && Catch::Contains("dq_1 and dqdot_1 at zero"));
   CHECK_THAT(html, Catch::Contains("class=\"status bad\"") && Catch::Contains("interrupted") &&
                        Catch::Contains("stopped by SIGINT during the worst-case search"));
 }
@@ -242,5 +251,6 @@ TEST_CASE("write_certificate_report: not JSON is a status naming the file",
   dir.write("certificate.json", "{\"status\": \"complete\", ");
   const sdre::ReportResult result = sdre::write_certificate_report(dir.path());
   CHECK_FALSE(result.ok);
-  CHECK_THAT(result.message, Catch::Contains("certificate.json") && Catch::Contains("not valid JSON"));
+  CHECK_THAT(result.message,
+             Catch::Contains("certificate.json") && Catch::Contains("not valid JSON"));
 }
