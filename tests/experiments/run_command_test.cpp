@@ -1,0 +1,114 @@
+// `sdre run`: the executable end to end on a short run of the paper's experiment.
+#include <catch2/catch.hpp>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "tests/support/temp_files.hpp"
+#include "tests/support/test_arms.hpp"
+
+namespace {
+std::string read(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+std::string short_experiment(const sdre::test::TempDir& dir, const std::string& duration = "0.05") {
+  return dir.write("e.yaml",
+                   "arm: " + sdre::test::source_path("data/arms/nakayama2015-printed.yaml") +
+                       "\nscenario: {q_initial_deg: [-45, 0], duration: " + duration +
+                       "}\nplant: {model: nonlinear}\ncontrollers:\n"
+                       "  - {name: SDRE, kind: sdre, backend: newton-kleinman, Q: 0.001, R: 10}\n"
+                       "  - {name: LQR, kind: lqr, backend: schur, Q: 0.001, R: 10}\n");
+}
+}  // namespace
+
+TEST_CASE("sdre run writes trajectories and summary.json", "[cli][run]") {
+  const sdre::test::TempDir dir;
+  const std::string experiment = short_experiment(dir);
+  const std::string out = dir.path("out");
+  const auto result =
+      sdre::test::run_sdre("run " + experiment + " --out " + out + " --no-report --quiet");
+  INFO(result.output);
+  REQUIRE(result.exit_code == 0);
+  const auto summary = nlohmann::json::parse(read(out + "/summary.json"));
+  CHECK(summary["status"] == "complete");
+  CHECK(summary["git_revision"].is_string());
+  CHECK(summary["versions"].contains("sundials"));
+  CHECK(summary["experiment"]["plant"]["model"] == "nonlinear");
+  REQUIRE(summary["controllers"].size() == 2);
+  for (const auto& c : summary["controllers"]) {
+    for (const char* key :
+         {"settling_time_s", "iae", "itae", "overshoot_deg", "peak_tension_N", "min_elongation_m",
+          "max_elongation_m", "slack_samples", "out_of_range_samples"}) {
+      CHECK(c["metrics"].contains(key));
+    }
+    for (const char* key : {"backend", "median_us", "p99_us", "max_residual", "fallbacks"}) {
+      CHECK(c["solver"].contains(key));
+    }
+    const std::string csv = read(out + "/" + c["name"].get<std::string>() + "/trajectory.csv");
+    CHECK_THAT(csv.substr(0, csv.find('\n')),
+               Catch::StartsWith("t,dq_1,dq_2,dqdot_1,dqdot_2,u_1,") &&
+                   Catch::Contains(",l_6,tension_1,") && Catch::Contains(",V,solve_us,fallback"));
+    CHECK(std::count(csv.begin(), csv.end(), '\n') == 1 + 51);  // header + samples 0..50
+  }
+  // An existing output directory is not overwritten without --force.
+  const auto again =
+      sdre::test::run_sdre("run " + experiment + " --out " + out + " --no-report --quiet");
+  CHECK(again.exit_code == 2);
+  CHECK_THAT(again.output, Catch::Contains("pass --force"));
+  CHECK(sdre::test::run_sdre("run " + experiment + " --out " + out + " --no-report --quiet --force")
+            .exit_code == 0);
+}
+
+TEST_CASE("sdre run: the same inputs give the same results, timings aside", "[cli][run]") {
+  const sdre::test::TempDir dir;
+  const std::string experiment = short_experiment(dir, "0.03");
+  for (const char* name : {"a", "b"}) {
+    REQUIRE(sdre::test::run_sdre("run " + experiment + " --out " + dir.path(name) +
+                                 " --no-report --quiet")
+                .exit_code == 0);
+  }
+  // Trajectories are byte-identical except the solve-time column.
+  auto without_timing = [](std::string csv) {
+    std::stringstream in(csv), out;
+    std::string line;
+    while (std::getline(in, line)) {
+      std::vector<std::string> cells;
+      std::stringstream row(line);
+      std::string cell;
+      while (std::getline(row, cell, ',')) cells.push_back(cell);
+      cells.erase(cells.end() - 4);  // solve_us: the 4th column from the end
+      for (const auto& c : cells) out << c << ',';
+      out << '\n';
+    }
+    return out.str();
+  };
+  CHECK(without_timing(read(dir.path("a") + "/SDRE/trajectory.csv")) ==
+        without_timing(read(dir.path("b") + "/SDRE/trajectory.csv")));
+  auto summary = [&](const char* name) {
+    auto j = nlohmann::json::parse(read(dir.path(name) + "/summary.json"));
+    for (auto& c : j["controllers"]) {
+      c.erase("timing");
+      c["solver"].erase("median_us");
+      c["solver"].erase("p99_us");
+    }
+    j["experiment"].erase("file");
+    return j;
+  };
+  CHECK(summary("a") == summary("b"));
+}
+
+TEST_CASE("sdre run: bad experiments exit 2 with the key and line", "[cli][run][errors]") {
+  const sdre::test::TempDir dir;
+  const std::string bad =
+      dir.write("bad.yaml",
+                "arm: nowhere.yaml\nscenario: {q_initial_deg: [0, 0], duration: 1}\n"
+                "controllers: [{name: A, kind: sdre, Q: 1, R: 1}]\n");
+  const auto result = sdre::test::run_sdre("run " + bad + " --out " + dir.path("o"));
+  CHECK(result.exit_code == 2);
+  CHECK_THAT(result.output, Catch::Contains("bad.yaml:1:") && Catch::Contains("no such file"));
+  CHECK(!std::filesystem::exists(dir.path("o")));  // nothing created for a bad input
+}
