@@ -73,6 +73,9 @@ target_link_libraries(sdre_experiments PUBLIC sdre_analysis yaml-cpp nlohmann_js
 # SLICOT (libslicot-dev): the SB02MD baseline of `sdre bench riccati`, nothing else.
 find_library(SLICOT_LIBRARY slicot REQUIRED)
 target_link_libraries(sdre_experiments PRIVATE ${SLICOT_LIBRARY} ${LAPACK_LIBRARIES})
+# `sdre bench riccati` finds its problem file wherever it is run from.
+set_source_files_properties(${CMAKE_SOURCE_DIR}/experiments/cli/bench_command.cpp PROPERTIES
+                            COMPILE_DEFINITIONS SDRE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 add_library(sdre INTERFACE)
 target_link_libraries(sdre INTERFACE sdre_experiments)

@@ -136,6 +136,18 @@ RiccatiStatus SchurCare::solve(const PreparedCare& care, const RiccatiSettings& 
 }
 
 double exact_line_search(double alpha, double beta, double gamma) {
+  // Near convergence R(X + tN) is dominated by (1 - t) R(X): f is convex around t = 1 and
+  // Newton's method on f' from t = 1 finds the minimiser in a few steps.
+  if (alpha > 0.0 && std::abs(beta) <= 1e-4 * alpha && gamma <= 1e-4 * alpha) {
+    double t = 1.0;
+    for (int it = 0; it < 3; ++it) {
+      const double d1 = 4 * gamma * t * t * t + 6 * beta * t * t + (2 * alpha - 4 * beta) * t - 2 * alpha;
+      const double d2 = 12 * gamma * t * t + 12 * beta * t + 2 * alpha - 4 * beta;
+      if (!(d2 > 0.0)) break;
+      t -= d1 / d2;
+    }
+    if (t >= 0.0 && t <= 2.0) return t;
+  }
   auto f = [&](double t) {
     return alpha * (1 - t) * (1 - t) - 2 * beta * (1 - t) * t * t + gamma * t * t * t * t;
   };
@@ -205,31 +217,47 @@ NewtonOutcome NewtonCare::iterate(const PreparedCare& care, const RiccatiSetting
                                   bool require_small_step) {
   const int n = care.n;
   resize(n);
-  if (lyapunov_.settings().kronecker_max_n != settings.kronecker_max_n) {
+  if (lyapunov_.settings().kronecker_max_n != settings.kronecker_max_n ||
+      lyapunov_.settings().estimate_rcond) {
     LyapunovSettings ls;
     ls.kronecker_max_n = settings.kronecker_max_n;
+    ls.estimate_rcond = false;  // estimated once, for the last step
     lyapunov_ = LyapunovSolver(ls);
   }
   const Eigen::MatrixXd& g = *care.G;
+  const Eigen::Ref<const Eigen::MatrixXd>& a = care.problem->A;
+  const Eigen::Ref<const Eigen::MatrixXd>& q = care.problem->Q;
   NewtonOutcome out;
   out.rcond = std::numeric_limits<double>::quiet_NaN();
-  out.residual = care_residual(care.problem->A, g, care.problem->Q, x, r_, work_);
+  out.residual = care_residual(a, g, q, x, r_, work_);
   double last_step = std::numeric_limits<double>::infinity();
+  double predicted = std::numeric_limits<double>::infinity();
+  auto symmetrise = [n](Eigen::MatrixXd& m) {
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < j; ++i) m(i, j) = m(j, i) = 0.5 * (m(i, j) + m(j, i));
+  };
+  auto done = [&](bool converged) {
+    out.converged = converged;
+    if (out.iterations > 0) {
+      out.rcond = lyapunov_.rcond();
+      if (!(out.rcond >= lyapunov_.settings().min_rcond)) out.status = RiccatiStatus::kNoConvergence;
+    }
+    return out;
+  };
   for (;;) {
     if (out.residual <= tolerance &&
-        (!require_small_step || last_step <= settings.step_acceptance)) {
-      out.converged = true;
-      return out;
+        (!require_small_step || last_step <= settings.step_acceptance ||
+         predicted <= settings.predicted_error_tolerance)) {
+      return done(true);
     }
-    if (out.iterations >= max_steps) return out;
-    ac_ = care.problem->A;
+    if (out.iterations >= max_steps) return done(false);
+    ac_ = a;
     ac_.noalias() -= g * x;
     const LyapunovStatus ls = lyapunov_.solve(ac_, r_, step_);
     if (ls != LyapunovStatus::kSuccess) {
       out.status = RiccatiStatus::kNoConvergence;
       return out;
     }
-    out.rcond = lyapunov_.rcond();
     gn_.noalias() = g * step_;
     v_.noalias() = step_ * gn_;
     const double alpha = r_.squaredNorm();
@@ -238,27 +266,38 @@ NewtonOutcome NewtonCare::iterate(const PreparedCare& care, const RiccatiSetting
     const double t = exact_line_search(alpha, beta, gamma);
     best_ = x;
     x.noalias() += t * step_;
-    for (int j = 0; j < n; ++j)
-      for (int i = 0; i < j; ++i) x(i, j) = x(j, i) = 0.5 * (x(i, j) + x(j, i));
+    symmetrise(x);
     ++out.iterations;
-    const double previous = out.residual;
-    out.residual = care_residual(care.problem->A, g, care.problem->Q, x, r_, work_);
-    const double step_size = std::abs(t) * step_.cwiseAbs().colwise().sum().maxCoeff();
     const double x_size = x.cwiseAbs().colwise().sum().maxCoeff();
+    if (require_small_step) {
+      // The next Newton step, predicted with this step's operator L(Y) = Ac^T Y + Y Ac:
+      // R(X + tN) = (1 - t) R(X) - t^2 N G N, so N' ~ (1 - t) N + t^2 L^{-1}(N G N). It is the
+      // error of the new X to second order; adding it (a chord step) leaves O(||N|| ||N'||).
+      gn_ = -v_;
+      if (lyapunov_.resolve(gn_, work_) == LyapunovStatus::kSuccess) {
+        work_ *= t * t;
+        work_ += (1.0 - t) * step_;
+        const double size = work_.cwiseAbs().colwise().sum().maxCoeff();
+        predicted = x_size > 0.0 ? size / x_size : size;
+        if (predicted <= settings.predicted_error_tolerance) {
+          x += work_;
+          symmetrise(x);
+        }
+      }
+    }
+    const double previous = out.residual;
+    out.residual = care_residual(a, g, q, x, r_, work_);
+    const double step_size = std::abs(t) * step_.cwiseAbs().colwise().sum().maxCoeff();
     if (!(out.residual < previous)) {
       // No progress (rounding level): keep the better iterate.
       if (!(out.residual <= previous)) {
         x = best_;
-        out.residual = care_residual(care.problem->A, g, care.problem->Q, x, r_, work_);
+        out.residual = care_residual(a, g, q, x, r_, work_);
       }
-      out.converged = out.residual <= tolerance;
-      return out;
+      return done(out.residual <= tolerance);
     }
     last_step = x_size > 0.0 ? step_size / x_size : step_size;
-    if (step_size <= settings.step_tolerance * x_size) {
-      out.converged = true;
-      return out;
-    }
+    if (step_size <= settings.step_tolerance * x_size) return done(true);
   }
 }
 

@@ -21,6 +21,9 @@ class SchurCare {
   // Writes X; returns kSuccess or the reason there is no X. rcond is that of U11.
   RiccatiStatus solve(const PreparedCare& care, const RiccatiSettings& settings, Eigen::MatrixXd& x,
                       double& rcond, std::string& detail);
+  // After a successful solve: the leading n eigenvalues are the stable ones of the Hamiltonian,
+  // i.e. the closed-loop eigenvalues of A - G X.
+  const RealSchur& hamiltonian_schur() const { return schur_; }
 
  private:
   void resize(int n);

@@ -35,6 +35,7 @@ LyapunovStatus LyapunovSolver::solve(const Eigen::Ref<const Eigen::MatrixXd>& ac
   const bool kronecker =
       settings_.method == LyapunovMethod::kKronecker ||
       (settings_.method == LyapunovMethod::kAuto && n <= settings_.kronecker_max_n);
+  last_kronecker_ = kronecker;
   if (kronecker) return solve_kronecker(ac, w, y);
   const LyapunovStatus status = factorize(ac);
   if (status != LyapunovStatus::kSuccess) return status;
@@ -86,6 +87,28 @@ LyapunovStatus LyapunovSolver::solve_factorized(const Eigen::Ref<const Eigen::Ma
   return LyapunovStatus::kSuccess;
 }
 
+double LyapunovSolver::rcond() {
+  if (rcond_pending_) {
+    rcond_ = lu_.rcond();
+    rcond_pending_ = false;
+  }
+  return rcond_;
+}
+
+LyapunovStatus LyapunovSolver::resolve(const Eigen::Ref<const Eigen::MatrixXd>& w,
+                                       Eigen::MatrixXd& y) {
+  if (!last_kronecker_) return solve_factorized(w, y);
+  const int n = n_;
+  auto index = [](int k, int l) { return k <= l ? l * (l + 1) / 2 + k : k * (k + 1) / 2 + l; };
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i <= j; ++i) rhs_(index(i, j), 0) = -w(i, j);
+  lu_.solve(rhs_);
+  y.resize(n, n);
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i <= j; ++i) y(i, j) = y(j, i) = rhs_(index(i, j), 0);
+  return y.allFinite() ? LyapunovStatus::kSuccess : LyapunovStatus::kSingular;
+}
+
 LyapunovStatus LyapunovSolver::solve_kronecker(const Eigen::Ref<const Eigen::MatrixXd>& ac,
                                                const Eigen::Ref<const Eigen::MatrixXd>& w,
                                                Eigen::MatrixXd& y) {
@@ -107,8 +130,13 @@ LyapunovStatus LyapunovSolver::solve_kronecker(const Eigen::Ref<const Eigen::Mat
     }
   }
   const bool ok = lu_.factorize_in_place();
-  rcond_ = ok ? lu_.rcond() : 0.0;
-  if (!ok || rcond_ < settings_.min_rcond) return LyapunovStatus::kSingular;
+  rcond_pending_ = false;
+  if (settings_.estimate_rcond || !ok) {
+    rcond_ = ok ? lu_.rcond() : 0.0;
+    if (!ok || rcond_ < settings_.min_rcond) return LyapunovStatus::kSingular;
+  } else {
+    rcond_pending_ = true;
+  }
   lu_.solve(rhs_);
   y.resize(n, n);
   for (int j = 0; j < n; ++j)

@@ -35,6 +35,9 @@ struct LyapunovSettings {
   LyapunovMethod method = LyapunovMethod::kAuto;
   int kronecker_max_n = 4;   // kAuto uses Kronecker up to this n (measured crossover)
   double min_rcond = 1e-14;  // Kronecker: a system with a smaller rcond counts as singular
+  // Kronecker: estimate rcond at every solve (Hager's estimator, about 10 triangular solves). With
+  // false only an exactly zero pivot is singular, and rcond() estimates it on demand.
+  bool estimate_rcond = true;
 };
 
 class LyapunovSolver {
@@ -51,13 +54,16 @@ class LyapunovSolver {
   void set_schur(const Eigen::Ref<const Eigen::MatrixXd>& t,
                  const Eigen::Ref<const Eigen::MatrixXd>& u);
   LyapunovStatus solve_factorized(const Eigen::Ref<const Eigen::MatrixXd>& w, Eigen::MatrixXd& y);
+  // Another right-hand side for the Ac of the last successful solve() (its Kronecker LU or Schur
+  // form is kept): costs a triangular solve, not a factorisation.
+  LyapunovStatus resolve(const Eigen::Ref<const Eigen::MatrixXd>& w, Eigen::MatrixXd& y);
 
   // The Schur form of the last factorize (Bartels-Stewart only) and the rcond of the last
   // Kronecker solve (NaN after a Bartels-Stewart solve, which has no single linear solve).
   const Eigen::MatrixXd& schur_t() const { return t_; }
   const Eigen::MatrixXd& schur_u() const { return u_; }
   const RealSchur& schur() const { return schur_; }
-  double rcond() const { return rcond_; }
+  double rcond();
   const LyapunovSettings& settings() const { return settings_; }
 
  private:
@@ -67,6 +73,7 @@ class LyapunovSolver {
   LyapunovSettings settings_;
   int n_ = -1;
   double rcond_ = 0.0;
+  bool last_kronecker_ = false, rcond_pending_ = false;
   RealSchur schur_;
   Eigen::MatrixXd t_, u_, c_, tmp_;
   detail::SmallLu lu_;

@@ -128,8 +128,9 @@ void RiccatiSolver::solve(const RiccatiProblem& problem, const Eigen::MatrixXd* 
     care.n = static_cast<int>(n);
     care.m = static_cast<int>(m);
     care.G = &g_;
-    care.norm_a = norm1(problem.A);
-    care.norm_q = norm1(problem.Q);
+    care.norm_a = norm_a_seen_;
+    care.norm_q = norm_q_seen_;
+    care.r_llt = &r_llt_;
     care.norm_g = norm1(g_);
     care.warm_start = (warm_start != nullptr && result.warm_started) ? &warm_ : nullptr;
     result.warm_started = false;
@@ -142,6 +143,16 @@ void RiccatiSolver::solve(const RiccatiProblem& problem, const Eigen::MatrixXd* 
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
+namespace {
+bool same(const Eigen::Ref<const Eigen::MatrixXd>& x, const Eigen::MatrixXd& seen) {
+  if (x.rows() != seen.rows() || x.cols() != seen.cols()) return false;
+  for (Eigen::Index j = 0; j < x.cols(); ++j)
+    for (Eigen::Index i = 0; i < x.rows(); ++i)
+      if (!(x(i, j) == seen(i, j))) return false;
+  return true;
+}
+}  // namespace
+
 bool RiccatiSolver::validate(const RiccatiProblem& p, const Eigen::MatrixXd* warm_start,
                              RiccatiResult& result) {
   const Eigen::Index n = p.A.rows(), m = p.B.cols();
@@ -153,41 +164,57 @@ bool RiccatiSolver::validate(const RiccatiProblem& p, const Eigen::MatrixXd* war
              (warm_start ? ", warm start " + shape(*warm_start) : std::string()));
     return false;
   }
-  const char* bad = !p.A.allFinite()                           ? "A"
+  const RiccatiSettings& s = settings_;
+  // Exactly the inputs validated last time (finite, since NaN != NaN): their checks still hold.
+  const bool qr_known = s.cache_validation && qr_seen_ && same(p.Q, q_seen_) && same(p.R, r_seen_);
+  const bool a_known = s.cache_validation && a_seen_valid_ && same(p.A, a_seen_);
+  const char* bad = (!a_known && !p.A.allFinite())             ? "A"
                     : !p.B.allFinite()                         ? "B"
-                    : !p.Q.allFinite()                         ? "Q"
-                    : !p.R.allFinite()                         ? "R"
+                    : (!qr_known && !p.Q.allFinite())          ? "Q"
+                    : (!qr_known && !p.R.allFinite())          ? "R"
                     : (warm_start && !warm_start->allFinite()) ? "the warm start"
                                                                : nullptr;
   if (bad != nullptr) {
     fail(result, RiccatiStatus::kInputNotFinite, std::string(bad) + " has a NaN or infinite entry");
     return false;
   }
-  const RiccatiSettings& s = settings_;
-  const double norm_q = norm1(p.Q);
-  if (asymmetry1(p.Q) > s.symmetry_tolerance * norm_q) {
-    fail(result, RiccatiStatus::kQNotSymmetricPsd, "Q is not symmetric");
-    return false;
+  if (!qr_known) {
+    qr_seen_ = false;
+    const double norm_q = norm1(p.Q);
+    if (asymmetry1(p.Q) > s.symmetry_tolerance * norm_q) {
+      fail(result, RiccatiStatus::kQNotSymmetricPsd, "Q is not symmetric");
+      return false;
+    }
+    q_ldlt_.compute(p.Q);
+    if (norm_q > 0.0 && q_ldlt_.vectorD().minCoeff() < -s.psd_tolerance * norm_q) {
+      std::ostringstream msg;
+      msg << "Q has a negative pivot " << q_ldlt_.vectorD().minCoeff() << " (||Q||_1 = " << norm_q
+          << ")";
+      fail(result, RiccatiStatus::kQNotSymmetricPsd, msg.str());
+      return false;
+    }
+    const double norm_r = norm1(p.R);
+    if (asymmetry1(p.R) > s.symmetry_tolerance * norm_r) {
+      fail(result, RiccatiStatus::kRNotSymmetricPd, "R is not symmetric");
+      return false;
+    }
+    r_llt_.compute(p.R);
+    if (r_llt_.info() != Eigen::Success || !(r_llt_.rcond() >= s.r_min_rcond)) {
+      fail(result, RiccatiStatus::kRNotSymmetricPd,
+           r_llt_.info() != Eigen::Success ? "R has no Cholesky factor"
+                                           : "R is singular to working precision");
+      return false;
+    }
+    norm_q_seen_ = norm_q;
+    if (s.cache_validation) {
+      q_seen_ = p.Q;
+      r_seen_ = p.R;
+      qr_seen_ = true;
+    }
   }
-  q_ldlt_.compute(p.Q);
-  if (norm_q > 0.0 && q_ldlt_.vectorD().minCoeff() < -s.psd_tolerance * norm_q) {
-    std::ostringstream msg;
-    msg << "Q has a negative pivot " << q_ldlt_.vectorD().minCoeff() << " (||Q||_1 = " << norm_q
-        << ")";
-    fail(result, RiccatiStatus::kQNotSymmetricPsd, msg.str());
-    return false;
-  }
-  const double norm_r = norm1(p.R);
-  if (asymmetry1(p.R) > s.symmetry_tolerance * norm_r) {
-    fail(result, RiccatiStatus::kRNotSymmetricPd, "R is not symmetric");
-    return false;
-  }
-  r_llt_.compute(p.R);
-  if (r_llt_.info() != Eigen::Success || !(r_llt_.rcond() >= s.r_min_rcond)) {
-    fail(result, RiccatiStatus::kRNotSymmetricPd,
-         r_llt_.info() != Eigen::Success ? "R has no Cholesky factor"
-                                         : "R is singular to working precision");
-    return false;
+  if (!a_known) {
+    a_seen_valid_ = false;
+    norm_a_seen_ = norm1(p.A);
   }
   // G = B R^{-1} B^T = (L^{-1} B^T)^T (L^{-1} B^T).
   rinv_bt_ = p.B.transpose();
@@ -204,7 +231,11 @@ bool RiccatiSolver::validate(const RiccatiProblem& p, const Eigen::MatrixXd* war
       return true;
     }
   }
-  const StabilisabilityReport& report = stabilisability_.check(p.A, p.B);
+  // A known Hurwitz A needs no test; a known non-Hurwitz A needs the staircase with this B.
+  if (a_known && a_hurwitz_) return true;
+  const StabilisabilityReport& report =
+      a_known ? stabilisability_.check_staircase(p.A, p.B) : stabilisability_.check(p.A, p.B);
+  if (!a_known && report.eigenvalues_converged) remember_a(p.A, report.a_hurwitz);
   if (!report.stabilisable) {
     std::ostringstream msg;
     if (!report.eigenvalues_converged) {
@@ -213,15 +244,23 @@ bool RiccatiSolver::validate(const RiccatiProblem& p, const Eigen::MatrixXd* war
       return false;
     }
     msg << "the mode " << report.weakest_mode.real() << (report.weakest_mode.imag() < 0 ? "" : "+")
-        << report.weakest_mode.imag() << "i of A is uncontrollable (relative sigma_min "
-        << report.weakest_sigma << ")";
+        << report.weakest_mode.imag() << "i of A is uncontrollable (controllable subspace of "
+        << "dimension " << report.controllable_dimension << " of " << n << ")";
     fail(result, RiccatiStatus::kNotStabilisable, msg.str());
     return false;
   }
   return true;
 }
 
-void RiccatiSolver::finish(const PreparedCare& care, RiccatiResult& result) {
+void RiccatiSolver::remember_a(const Eigen::Ref<const Eigen::MatrixXd>& a, bool hurwitz) {
+  if (!settings_.cache_validation) return;
+  a_seen_ = a;
+  a_hurwitz_ = hurwitz;
+  a_seen_valid_ = true;
+}
+
+void RiccatiSolver::finish(const PreparedCare& care, RiccatiResult& result,
+                          const double* known_real, const double* known_imag) {
   const RiccatiProblem& p = *care.problem;
   result.residual = care_residual(p.A, g_, p.Q, result.X, residual_, work_);
   result.K.noalias() = p.B.transpose() * result.X;
@@ -234,7 +273,19 @@ void RiccatiSolver::finish(const PreparedCare& care, RiccatiResult& result) {
     result.detail = msg.str();
     return;
   }
-  if (settings_.compute_closed_loop_eigenvalues) {
+  if (!settings_.compute_closed_loop_eigenvalues) {
+    result.closed_loop_eigenvalues.resize(0);
+    return;
+  }
+  const int n = care.n;
+  if (result.closed_loop_eigenvalues.size() != n) result.closed_loop_eigenvalues.resize(n);
+  double abscissa = -std::numeric_limits<double>::infinity();
+  if (known_real != nullptr) {
+    for (int i = 0; i < n; ++i) {
+      result.closed_loop_eigenvalues(i) = {known_real[i], known_imag[i]};
+      abscissa = std::max(abscissa, known_real[i]);
+    }
+  } else {
     ac_ = p.A;
     ac_.noalias() -= g_ * result.X;
     if (!closed_loop_schur_.compute(ac_, false)) {
@@ -242,21 +293,17 @@ void RiccatiSolver::finish(const PreparedCare& care, RiccatiResult& result) {
       result.detail = "the eigenvalues of the closed loop could not be computed";
       return;
     }
-    const int n = care.n;
-    if (result.closed_loop_eigenvalues.size() != n) result.closed_loop_eigenvalues.resize(n);
     for (int i = 0; i < n; ++i) {
       result.closed_loop_eigenvalues(i) = {closed_loop_schur_.eigenvalues_real()(i),
                                            closed_loop_schur_.eigenvalues_imag()(i)};
     }
-    if (!(closed_loop_schur_.spectral_abscissa() < 0.0)) {
-      std::ostringstream msg;
-      msg << "the computed X is not stabilising (spectral abscissa of A - G X "
-          << closed_loop_schur_.spectral_abscissa() << ")";
-      result.status = RiccatiStatus::kNoConvergence;
-      result.detail = msg.str();
-    }
-  } else {
-    result.closed_loop_eigenvalues.resize(0);
+    abscissa = closed_loop_schur_.spectral_abscissa();
+  }
+  if (!(abscissa < 0.0)) {
+    std::ostringstream msg;
+    msg << "the computed X is not stabilising (spectral abscissa of A - G X " << abscissa << ")";
+    result.status = RiccatiStatus::kNoConvergence;
+    result.detail = msg.str();
   }
 }
 

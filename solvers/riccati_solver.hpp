@@ -52,6 +52,12 @@ struct RiccatiSettings {
   // residual is below residual_tolerance and the last relative step is below this: Newton's
   // quadratic convergence then leaves an error of about (step)^2 times a problem constant.
   double step_acceptance = 1e-7;
+  // Newton-Kleinman from a warm start: also converged when the residual is below
+  // residual_tolerance and the predicted next step (the next Newton step computed with the last
+  // step's Lyapunov operator, one extra triangular solve) is at most this relative to ||X||_1.
+  // Newton's error after a step is that next step to second order, so this bounds the relative
+  // forward error itself, conditioning included; the predicted step is then added (a chord step).
+  double predicted_error_tolerance = 1e-12;
   // Newton-Kleinman: iteration limit (a warm start from the previous sample needs 1-3).
   int max_iterations = 50;
   // Schur: refine by up to this many Newton steps when the residual exceeds refinement_threshold.
@@ -75,11 +81,20 @@ struct RiccatiSettings {
   double psd_tolerance = 1e-12;
   // R PD: its Cholesky factor exists and rcond(R) >= r_min_rcond.
   double r_min_rcond = 1e-14;
-  // PBH test tolerances (see stabilisability.hpp).
+  // Stabilisability test tolerances (see stabilisability.hpp).
   StabilisabilitySettings stabilisability{};
+  // Reuse the checks of the previous call for inputs that are exactly (bitwise-value) equal to
+  // it: Q and R (symmetry, PSD pivots, Cholesky of R and its rcond, finiteness) and A (finiteness,
+  // its eigenvalues: a Hurwitz A needs no stabilisability test). In an SDRE loop Q and R are the
+  // same every sample and A is constant for a bilinear model. Keyed on exact equality of the
+  // values (a NaN never compares equal), so a changed input is always checked again; costs one
+  // comparison and one copy of n^2 + m^2 + n^2 numbers.
+  bool cache_validation = true;
   // Lyapunov solves of the Newton steps: Kronecker up to this n, Bartels-Stewart above.
   int kronecker_max_n = 4;
-  // Compute the closed-loop eigenvalues of A - G X (one eigenvalue computation of an n x n).
+  // Compute the closed-loop eigenvalues of A - G X. The Schur backend takes them from the stable
+  // block of the Hamiltonian's Schur form when it did no refinement step (they are the same
+  // eigenvalues, as SLICOT SB02MD reports them); otherwise one eigenvalue computation of an n x n.
   bool compute_closed_loop_eigenvalues = true;
 };
 
@@ -120,6 +135,7 @@ struct PreparedCare {
   const Eigen::MatrixXd* G = nullptr;  // B R^{-1} B^T
   double norm_a = 0, norm_q = 0, norm_g = 0;
   const Eigen::MatrixXd* warm_start = nullptr;  // symmetrised, with A - G X0 Hurwitz; else null
+  const Eigen::LLT<Eigen::MatrixXd>* r_llt = nullptr;  // Cholesky factor of R
 };
 
 class RiccatiSolver {
@@ -141,7 +157,11 @@ class RiccatiSolver {
 
  protected:
   // Helpers for backends: the residual of X into result.residual, K, closed-loop eigenvalues.
-  void finish(const PreparedCare& care, RiccatiResult& result);
+  // If the backend already knows the closed-loop eigenvalues (Schur: the stable eigenvalues of
+  // the Hamiltonian), it passes them (real and imaginary parts, n each) to spare a computation.
+  void finish(const PreparedCare& care, RiccatiResult& result,
+              const double* known_eigenvalues_real = nullptr,
+              const double* known_eigenvalues_imag = nullptr);
   RealSchur& eigen_workspace() { return closed_loop_schur_; }
 
  private:
@@ -150,12 +170,17 @@ class RiccatiSolver {
   bool validate(const RiccatiProblem& problem, const Eigen::MatrixXd* warm_start,
                 RiccatiResult& result);
   void fail(RiccatiResult& result, RiccatiStatus status, std::string detail) const;
+  void remember_a(const Eigen::Ref<const Eigen::MatrixXd>& a, bool hurwitz);
 
   RiccatiSettings settings_;
   // Workspace of solve() (sized on the first call for an (n, m)).
   Eigen::MatrixXd g_, rinv_bt_, warm_, ac_, work_, residual_;
   Eigen::LLT<Eigen::MatrixXd> r_llt_;
   Eigen::LDLT<Eigen::MatrixXd> q_ldlt_;
+  // Cache of the last validated inputs (settings.cache_validation).
+  Eigen::MatrixXd q_seen_, r_seen_, a_seen_;
+  bool qr_seen_ = false, a_seen_valid_ = false, a_hurwitz_ = false;
+  double norm_q_seen_ = 0.0, norm_a_seen_ = 0.0;
   RealSchur closed_loop_schur_;
   StabilisabilityTest stabilisability_;
 };

@@ -23,7 +23,13 @@ class SchurRiccatiSolver final : public RiccatiSolver {
           newton_.iterate(care, s, result.X, s.refinement_steps, s.refinement_threshold);
       result.iterations = refined.iterations;
     }
-    finish(care, result);
+    if (result.iterations == 0) {
+      // X is the one of the stable invariant subspace: its closed loop has the stable eigenvalues.
+      finish(care, result, schur_.hamiltonian_schur().eigenvalues_real().data(),
+             schur_.hamiltonian_schur().eigenvalues_imag().data());
+    } else {
+      finish(care, result);
+    }
   }
   detail::SchurCare schur_;
   detail::NewtonCare newton_;

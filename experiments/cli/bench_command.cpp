@@ -18,15 +18,10 @@
 
 #include "experiments/cli/commands.hpp"
 #include "sdre/version.hpp"
+#include "solvers/carex.hpp"
+#include "solvers/detail/slicot_sb02md.hpp"
 #include "solvers/riccati_solver.hpp"
 #include "solvers/stabilisability.hpp"
-
-extern "C" void sb02md_(const char* dico, const char* hinv, const char* uplo, const char* scal,
-                        const char* sort, const int* n, double* a, const int* lda, double* g,
-                        const int* ldg, double* q, const int* ldq, double* rcond, double* wr,
-                        double* wi, double* s, const int* lds, double* u, const int* ldu,
-                        int* iwork, double* dwork, const int* ldwork, int* bwork, int* info,
-                        std::size_t, std::size_t, std::size_t, std::size_t, std::size_t);
 
 namespace sdre::cli {
 namespace {
@@ -35,48 +30,6 @@ using Clock = std::chrono::steady_clock;
 
 struct Problem {
   Eigen::MatrixXd A, B, Q, R;
-};
-
-// SB02MD with G = B R^{-1} B^T formed as the caller of `care` would (Cholesky of R), all inside
-// the timed region; workspaces allocated once.
-class Sb02md {
- public:
-  explicit Sb02md(int n)
-      : n_(n),
-        a_(n, n),
-        g_(n, n),
-        q_(n, n),
-        s_(2 * n, 2 * n),
-        u_(2 * n, 2 * n),
-        wr_(2 * n),
-        wi_(2 * n),
-        iwork_(2 * n),
-        bwork_(2 * n),
-        dwork_(std::max(2, 6 * n) * 8) {}
-  int solve(const Problem& p) {
-    llt_.compute(p.R);
-    rb_ = p.B.transpose();
-    llt_.matrixL().solveInPlace(rb_);
-    g_.noalias() = rb_.transpose() * rb_;
-    a_ = p.A;
-    q_ = p.Q;
-    const int n2 = 2 * n_, ldw = static_cast<int>(dwork_.size());
-    int info = 0;
-    double rcond = 0;
-    sb02md_("C", "D", "U", "N", "S", &n_, a_.data(), &n_, g_.data(), &n_, q_.data(), &n_, &rcond,
-            wr_.data(), wi_.data(), s_.data(), &n2, u_.data(), &n2, iwork_.data(), dwork_.data(),
-            &ldw, bwork_.data(), &info, 1, 1, 1, 1, 1);
-    return info;
-  }
-  const Eigen::MatrixXd& x() const { return q_; }
-
- private:
-  int n_;
-  Eigen::MatrixXd a_, g_, q_, s_, u_, rb_;
-  Eigen::VectorXd wr_, wi_;
-  std::vector<int> iwork_, bwork_;
-  std::vector<double> dwork_;
-  Eigen::LLT<Eigen::MatrixXd> llt_;
 };
 
 double median(std::vector<double> v) {
@@ -130,13 +83,13 @@ nlohmann::json time_backend(const std::string& name, const Series& s, bool warm,
 }
 
 nlohmann::json time_sb02md(const Series& s, int sweeps, double* median_us_out) {
-  Sb02md slicot(static_cast<int>(s.problems.front().A.rows()));
+  detail::Sb02md slicot(static_cast<int>(s.problems.front().A.rows()));
   std::vector<double> times;
   int failures = 0;
   for (int pass = 0; pass <= sweeps; ++pass) {
     for (const Problem& p : s.problems) {
       const auto t0 = Clock::now();
-      const int info = slicot.solve(p);
+      const int info = slicot.solve(p.A, p.B, p.Q, p.R);
       const auto t1 = Clock::now();
       if (info != 0) ++failures;
       if (pass > 0) times.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
@@ -196,10 +149,61 @@ struct BenchOptions {
   std::string data;
 };
 
+nlohmann::json matrix_json(const Eigen::MatrixXd& m) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (Eigen::Index i = 0; i < m.rows(); ++i) {
+    nlohmann::json row = nlohmann::json::array();
+    for (Eigen::Index j = 0; j < m.cols(); ++j) row.push_back(m(i, j));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+// Forward errors ||X - X_exact||_F / ||X_exact||_F on the CAREX closed-form cases, with the
+// matrices (solvers/carex_table.py adds SciPy and prints the table).
+void run_carex(bool json) {
+  nlohmann::json cases = nlohmann::json::array();
+  for (const CarexCase& c : carex_closed_form_cases()) {
+    const int n = static_cast<int>(c.A.rows());
+    const Eigen::MatrixXd G = c.B * c.R.llt().solve(c.B.transpose());
+    nlohmann::json row;
+    row["case"] = c.name;
+    row["n"] = n;
+    row["kappa"] = n <= 8 ? care_condition_number(c.A, G, c.Q, c.X) : -1.0;
+    detail::Sb02md slicot(n);
+    const int info = slicot.solve(c.A, c.B, c.Q, c.R);
+    row["errors"]["slicot-sb02md"] = info == 0 ? (slicot.x() - c.X).norm() / c.X.norm() : -1.0;
+    for (const std::string& name : riccati_solver_names()) {
+      RiccatiSettings settings;  // as tests/solvers/carex_test.cpp: case 2.4 is near the axis
+      settings.imaginary_axis_tolerance = 1e-9;
+      const RiccatiResult r = make_riccati_solver(name, settings)->solve({c.A, c.B, c.Q, c.R});
+      row["errors"][name] = r.ok() ? (r.X - c.X).norm() / c.X.norm() : -1.0;
+    }
+    if (json) {
+      row["A"] = matrix_json(c.A);
+      row["B"] = matrix_json(c.B);
+      row["Q"] = matrix_json(c.Q);
+      row["R"] = matrix_json(c.R);
+      row["X"] = matrix_json(c.X);
+    }
+    cases.push_back(row);
+  }
+  if (json) {
+    std::cout << nlohmann::json{{"benchmark", "carex"}, {"git", kGitRevision}, {"cases", cases}}.dump()
+              << "\n";
+    return;
+  }
+  for (const nlohmann::json& c : cases) std::cout << c.dump() << "\n";
+}
+
 void run_bench(const BenchOptions& o) {
+  if (o.what == "carex") {
+    run_carex(o.json);
+    return;
+  }
   if (o.what != "riccati") {
     throw std::invalid_argument("sdre bench: unknown benchmark '" + o.what +
-                                "': known benchmarks are 'riccati'");
+                                "': known benchmarks are 'riccati', 'carex'");
   }
   if (o.repetitions < 1) throw std::invalid_argument("--repetitions must be >= 1");
   if (o.samples < 2) throw std::invalid_argument("--samples must be >= 2");
@@ -217,8 +221,8 @@ void run_bench(const BenchOptions& o) {
   }
   nlohmann::json scaling = nlohmann::json::array();
   for (int n : {4, 8, 16, 32, 64, 128}) {
-    const int steps = n <= 16 ? 200 : (n <= 64 ? 20 : 6);
-    const int sweeps = n <= 32 ? 3 : 1;
+    const int steps = n <= 16 ? 100 : (n <= 32 ? 20 : (n <= 64 ? 8 : 4));
+    const int sweeps = n <= 16 ? 2 : 1;
     const Series s = random_series(n, steps, 1000u + n);
     double sl = 0.0;
     nlohmann::json row = time_sb02md(s, sweeps, &sl);
@@ -266,9 +270,10 @@ void run_bench(const BenchOptions& o) {
 
 void add_bench_command(CLI::App& app) {
   auto o = std::make_shared<BenchOptions>();
-  o->data = "data/benchmarks/nakayama2015-printed-sdre.json";  // run from the repository root
-  CLI::App* bench = app.add_subcommand("bench", "Benchmarks: riccati");
-  bench->add_option("what", o->what, "Which benchmark: riccati")->required();
+  o->data = std::string(SDRE_SOURCE_DIR) + "/data/benchmarks/nakayama2015-printed-sdre.json";
+  CLI::App* bench = app.add_subcommand("bench", "Benchmarks: riccati, carex");
+  bench->add_option("what", o->what, "Which benchmark: riccati (timings), carex (accuracy)")
+      ->required();
   bench->add_flag("--json", o->json, "Print JSON");
   bench->add_option("--repetitions", o->repetitions, "Timed sweeps after one warm-up")
       ->capture_default_str();
