@@ -9,4 +9,5 @@
 namespace sdre::detail {
 std::unique_ptr<RiccatiSolver> make_schur_riccati_solver(const RiccatiSettings& settings);
 std::unique_ptr<RiccatiSolver> make_newton_kleinman_riccati_solver(const RiccatiSettings& settings);
+std::unique_ptr<RiccatiSolver> make_ipopt_lmi_riccati_solver(const RiccatiSettings& settings);
 }  // namespace sdre::detail

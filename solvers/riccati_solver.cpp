@@ -39,6 +39,7 @@ struct RegistryEntry {
 constexpr RegistryEntry kRegistry[] = {
     {"schur", &detail::make_schur_riccati_solver},
     {"newton-kleinman", &detail::make_newton_kleinman_riccati_solver},
+    {"ipopt-lmi", &detail::make_ipopt_lmi_riccati_solver},
 };
 
 }  // namespace

@@ -160,7 +160,7 @@ class RiccatiSolver {
   StabilisabilityTest stabilisability_;
 };
 
-// The backends the registry knows, in registry order: "schur", "newton-kleinman".
+// The backends the registry knows, in registry order: "schur", "newton-kleinman", "ipopt-lmi".
 std::vector<std::string> riccati_solver_names();
 // Throws std::invalid_argument for an unknown name, listing the known ones.
 std::unique_ptr<RiccatiSolver> make_riccati_solver(std::string_view name,

@@ -104,11 +104,20 @@ ClosedForm closed_form(const Eigen::VectorXd& a, const Eigen::VectorXd& b, const
   return c;
 }
 
+// The backends held to rounding-level accuracy and to no allocation on the hot path: all but
+// ipopt-lmi, the slow independent route (tested to its own accuracy in ipopt_lmi_test.cpp).
+std::vector<std::string> direct_backends() {
+  std::vector<std::string> names;
+  for (const std::string& name : sdre::riccati_solver_names())
+    if (name != "ipopt-lmi") names.push_back(name);
+  return names;
+}
+
 }  // namespace
 
 TEST_CASE("registry creates every backend by name and lists them on an unknown name") {
   const std::vector<std::string> names = sdre::riccati_solver_names();
-  REQUIRE(names == std::vector<std::string>{"schur", "newton-kleinman"});
+  REQUIRE(names == std::vector<std::string>{"schur", "newton-kleinman", "ipopt-lmi"});
   for (const std::string& name : names) CHECK(sdre::make_riccati_solver(name)->name() == name);
   try {
     sdre::make_riccati_solver("lmi");
@@ -116,13 +125,13 @@ TEST_CASE("registry creates every backend by name and lists them on an unknown n
   } catch (const std::invalid_argument& e) {
     const std::string what = e.what();
     CHECK(what.find("'lmi'") != std::string::npos);
-    CHECK(what.find("'schur', 'newton-kleinman'") != std::string::npos);
+    CHECK(what.find("'schur', 'newton-kleinman', 'ipopt-lmi'") != std::string::npos);
   }
 }
 
 TEST_CASE("every backend solves the paper's SDRE with a stabilising, symmetric PSD X") {
   const PaperSdre p = load_paper();
-  for (const std::string& name : sdre::riccati_solver_names()) {
+  for (const std::string& name : direct_backends()) {
     INFO(name);
     auto solver = sdre::make_riccati_solver(name);
     for (int k : {0, 700, 1333, 1999}) {
@@ -170,7 +179,7 @@ TEST_CASE("closed-form CAREs, also in badly scaled state coordinates, to a small
     d << 1.0, s, 1.0 / s, s * s;
     const MatrixXd D = d.asDiagonal(), Dinv = d.cwiseInverse().asDiagonal();
     const MatrixXd A = D * c.A * Dinv, B = D * c.B, Q = Dinv * c.Q * Dinv, X = Dinv * c.X * Dinv;
-    for (const std::string& name : sdre::riccati_solver_names()) {
+    for (const std::string& name : direct_backends()) {
       const sdre::RiccatiResult r = sdre::make_riccati_solver(name)->solve({A, B, Q, c.R});
       INFO(name << " scale " << s << ": " << sdre::to_string(r.status) << " " << r.detail);
       REQUIRE(r.ok());
@@ -249,7 +258,7 @@ TEST_CASE("a non-stabilising warm start falls back to a cold start") {
 
 TEST_CASE("after the first call for a size, solve allocates nothing") {
   const PaperSdre p = load_paper();
-  for (const std::string& name : sdre::riccati_solver_names()) {
+  for (const std::string& name : direct_backends()) {
     INFO(name);
     auto solver = sdre::make_riccati_solver(name);
     sdre::RiccatiResult result;
