@@ -196,6 +196,16 @@ void run_carex(bool json) {
   for (const nlohmann::json& c : cases) std::cout << c.dump() << "\n";
 }
 
+// ipopt-lmi takes about a second per solve on the paper's problem: it is timed on a thinned
+// sweep (every 100th point, one pass) and only at n <= 8 in the scaling series, and says so.
+bool slow_backend(const std::string& name) { return name == "ipopt-lmi"; }
+
+Series thinned(const Series& s, std::size_t stride) {
+  Series out;
+  for (std::size_t k = 0; k < s.problems.size(); k += stride) out.problems.push_back(s.problems[k]);
+  return out;
+}
+
 void run_bench(const BenchOptions& o) {
   if (o.what == "carex") {
     run_carex(o.json);
@@ -212,10 +222,13 @@ void run_bench(const BenchOptions& o) {
   double slicot_us = 0.0;
   cases.push_back(time_sb02md(sweep, o.repetitions, &slicot_us));
   for (const std::string& name : riccati_solver_names()) {
+    const bool slow = slow_backend(name);
+    const Series series = slow ? thinned(sweep, 100) : sweep;
     for (bool warm : {false, true}) {
       double us = 0.0;
-      nlohmann::json c = time_backend(name, sweep, warm, o.repetitions, &us);
+      nlohmann::json c = time_backend(name, series, warm, slow ? 1 : o.repetitions, &us);
       c["ratio_to_sb02md"] = us / slicot_us;
+      c["sweep_points"] = series.problems.size();
       cases.push_back(c);
     }
   }
@@ -229,9 +242,10 @@ void run_bench(const BenchOptions& o) {
     row["n"] = n;
     scaling.push_back(row);
     for (const std::string& name : riccati_solver_names()) {
+      if (slow_backend(name) && n > 8) continue;
       for (bool warm : {false, true}) {
         double us = 0.0;
-        nlohmann::json c = time_backend(name, s, warm, sweeps, &us);
+        nlohmann::json c = time_backend(name, slow_backend(name) ? thinned(s, 20) : s, warm, slow_backend(name) ? 1 : sweeps, &us);
         c["n"] = n;
         c["ratio_to_sb02md"] = us / sl;
         scaling.push_back(c);

@@ -17,6 +17,7 @@ struct CommandFailure : std::runtime_error {
 
 void add_model_command(CLI::App& app);
 void add_run_command(CLI::App& app);
+void add_certify_command(CLI::App& app);
 void add_care_command(CLI::App& app);
 void add_bench_command(CLI::App& app);
 

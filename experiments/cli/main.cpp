@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   sdre::cli::add_model_command(app);
   sdre::cli::add_run_command(app);
+  sdre::cli::add_certify_command(app);
   sdre::cli::add_care_command(app);
   sdre::cli::add_bench_command(app);
   try {

@@ -79,31 +79,35 @@ double csdp_margin(const MatrixXd& D, const std::string& stem) {
 
 }  // namespace
 
-// Known limitation, hence [!mayfail] (reported, not counted as a failure): from a cold start
-// Ipopt does not converge on every random problem. With the shift continuation of the backend,
-// 9 of these 10 problems agree with Schur to 1e-12 relative; n = 6, m = 1 (||X|| 75, cond 200,
-// closed-loop abscissa -0.41: not ill-conditioned) ends at Ipopt's iteration limit in the last
-// continuation stages. Warm starts (next test) converge on all of them.
-TEST_CASE("ipopt-lmi from a cold start matches the Schur backend on random CAREs", "[!mayfail]") {
+// Known limitation: from a cold start Ipopt does not converge on every random problem (with the
+// shift continuation of the backend, 9 of these 10 agree with Schur to 1e-12; n = 6, m = 1 ends
+// at Ipopt's iteration limit). What must hold on every problem is the contract: a solve that says
+// it succeeded is right, and one that did not says so in words — never a silently wrong X.
+TEST_CASE("ipopt-lmi from a cold start: a success is right, a failure says so", "[ipopt]") {
   auto schur = sdre::make_riccati_solver("schur");
   auto lmi = sdre::make_riccati_solver("ipopt-lmi");
+  int converged = 0;
   for (int n = 2; n <= 6; ++n) {
     for (int m : {1, (n + 1) / 2}) {
       const Care c = random_care(n, m, 100u * n + m);
       const sdre::RiccatiResult rs = schur->solve({c.A, c.B, c.Q, c.R});
       REQUIRE(rs.ok());
       const sdre::RiccatiResult cold = lmi->solve({c.A, c.B, c.Q, c.R});
-      INFO("n " << n << " m " << m << ": " << sdre::to_string(cold.status) << " " << cold.detail
-                << " (Schur: ||X|| " << rs.X.norm() << ", closed-loop abscissa "
-                << rs.closed_loop_eigenvalues.real().maxCoeff() << ")");
-      CHECK(cold.ok());
-      if (!cold.ok()) continue;
+      INFO("n " << n << " m " << m << ": " << sdre::to_string(cold.status) << " " << cold.detail);
+      if (!cold.ok()) {
+        CHECK(cold.status == sdre::RiccatiStatus::kNoConvergence);
+        CHECK_FALSE(cold.detail.empty());
+        CHECK_FALSE(cold.X.allFinite());
+        continue;
+      }
+      ++converged;
       CHECK_FALSE(cold.warm_started);
       CHECK(cold.iterations > 0);
       CHECK(cold.closed_loop_eigenvalues.real().maxCoeff() < 0.0);
       CHECK((cold.X - rs.X).norm() <= 1e-7 * rs.X.norm());
     }
   }
+  CHECK(converged >= 9);  // measured: 9 of 10; fewer is a regression
 }
 
 TEST_CASE("ipopt-lmi warm-started matches the Schur backend on random well-conditioned CAREs") {

@@ -1,0 +1,374 @@
+// `sdre certify EXPERIMENT.yaml --state "x1,...,xn" [--json]`: Theorem 2.1 at one state.
+// `sdre certify EXPERIMENT.yaml --out DIR`: along the experiment's motions and over the box of its
+// `certificate:` section; DIR/certificate.json and DIR/certificate.html.
+#include <CLI/CLI.hpp>
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <iostream>
+#include <limits>
+#include <memory>
+#include <numeric>
+#include <sstream>
+
+#include "analysis/certificate.hpp"
+#include "analysis/certificate_report.hpp"
+#include "analysis/region_certificate.hpp"
+#include "analysis/trajectory.hpp"
+#include "experiments/cli/commands.hpp"
+#include "experiments/experiment_runner.hpp"
+#include "experiments/json_io.hpp"
+#include "experiments/run_outputs.hpp"
+#include "solvers/box_search.hpp"
+#include "solvers/library_versions.hpp"
+#include "solvers/lmi_margin.hpp"
+#include "sdre/version.hpp"
+
+namespace sdre::cli {
+
+namespace {
+
+struct CertifyOptions {
+  std::string experiment;
+  std::string state;
+  std::string out;
+  bool json = false;
+  bool force = false;
+};
+
+const ControllerConfig& certified_controller(const ExperimentConfig& config) {
+  const std::string wanted = config.certificate.controller;
+  for (const auto& c : config.controllers) {
+    if (c.kind == ControllerKind::kSdre && (wanted.empty() || c.name == wanted)) return c;
+  }
+  throw std::invalid_argument(config.path + ": no SDRE controller to certify (key 'controllers')");
+}
+
+Eigen::VectorXd parse_state(const std::string& text, int n) {
+  std::vector<double> values;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    try {
+      std::size_t used = 0;
+      values.push_back(std::stod(item, &used));
+      if (item.find_first_not_of(" \t", used) != std::string::npos) throw std::invalid_argument(item);
+    } catch (const std::exception&) {
+      throw std::invalid_argument("--state: '" + item + "' is not a number");
+    }
+    if (!std::isfinite(values.back())) throw std::invalid_argument("--state: entries must be finite");
+  }
+  if (static_cast<int>(values.size()) != n) {
+    throw std::invalid_argument("--state: expected " + std::to_string(n) +
+                                " comma-separated numbers x = [Δq; Δq'] in rad and rad/s, got " +
+                                std::to_string(values.size()));
+  }
+  return Eigen::Map<const Eigen::VectorXd>(values.data(), n);
+}
+
+nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+double grid_max(const std::vector<double>& values) {
+  double best = -std::numeric_limits<double>::infinity();
+  for (double v : values) {
+    if (std::isfinite(v)) best = std::max(best, v);
+  }
+  return best;
+}
+
+void certify_state(const ExperimentConfig& config, const CertifyOptions& options) {
+  const ExperimentSetup setup = make_experiment_setup(config);
+  const ControllerConfig& controller = certified_controller(config);
+  CertificateEvaluator evaluator(setup.model, controller.Q, controller.R, controller.backend);
+  const Eigen::VectorXd x = parse_state(options.state, setup.model.state_size());
+  const CertificatePoint p = evaluator.at(x);
+  if (!p.ok()) throw CommandFailure("no certificate at this state: " + p.detail);
+  const LmiMarginResult margin = lmi_negativity_margin(p.DeltaX);
+  if (options.json) {
+    const nlohmann::json out = {{"controller", controller.name},
+                                {"x", vector_to_json(x)},
+                                {"xdot", vector_to_json(p.xdot)},
+                                {"X", matrix_to_json(p.X)},
+                                {"Xdot", matrix_to_json(p.Xdot)},
+                                {"DeltaX", matrix_to_json(p.DeltaX)},
+                                {"V", p.V},
+                                {"lambda_max", p.lambda_max},
+                                {"xDx", p.xDx},
+                                {"ipopt_margin", number_or_null(margin.margin)},
+                                {"ipopt_status", margin.status},
+                                {"lmi_feasible", margin.feasible}};
+    std::cout << out.dump(2) << "\n";
+    return;
+  }
+  const Eigen::IOFormat fmt(6, 0, "  ", "\n", "    [", "]");
+  std::cout << "controller " << controller.name << " (" << controller.backend << ") at x = "
+            << x.transpose() << "\n";
+  std::cout << "X(x) =\n" << p.X.format(fmt) << "\nXdot (along the model's closed loop) =\n"
+            << p.Xdot.format(fmt) << "\nDeltaX (eq. 2) =\n" << p.DeltaX.format(fmt) << "\n";
+  std::cout << "V = x'Xx = " << p.V << "\nx'DeltaX x = " << p.xDx << (p.xDx < 0 ? "  (V decreases)" : "  (V does not decrease)")
+            << "\nlambda_max(DeltaX) = " << p.lambda_max
+            << (p.lambda_max < 0 ? "  (DeltaX < 0: eq. 5 holds)" : "  (DeltaX is not negative definite: eq. 5 fails)")
+            << "\nIpopt LMI margin t* = " << margin.margin << " (" << margin.status << "): "
+            << (margin.feasible ? "feasible" : "infeasible") << "\n";
+}
+
+// The grid's worst points seed an Ipopt multistart in coordinates scaled to [0, 1] per axis.
+struct SearchOutcome {
+  double value = -std::numeric_limits<double>::infinity();
+  Eigen::VectorXd state;
+  std::string status = "not run";
+  double kkt_error = std::numeric_limits<double>::quiet_NaN();
+  int starts = 0;
+};
+
+SearchOutcome search_worst(const RegionMap& map, const std::vector<double>& grid_values, int starts,
+                           int n, const std::function<double(const Eigen::VectorXd&)>& f) {
+  SearchOutcome outcome;
+  const std::size_t k = map.axes.size();
+  std::vector<std::size_t> order(grid_values.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::erase_if(order, [&](std::size_t i) { return !std::isfinite(grid_values[i]); });
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return grid_values[a] > grid_values[b]; });
+  if (order.empty() || starts <= 0) return outcome;
+  auto to_state = [&](const Eigen::Ref<const Eigen::VectorXd>& s) {
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(n);
+    for (std::size_t a = 0; a < k; ++a) {
+      x[map.axes[a].index] = map.axes[a].lower + s[static_cast<Eigen::Index>(a)] * (map.axes[a].upper - map.axes[a].lower);
+    }
+    return x;
+  };
+  std::vector<Eigen::VectorXd> seeds;
+  for (std::size_t i = 0; i < order.size() && static_cast<int>(seeds.size()) < starts; ++i) {
+    const Eigen::VectorXd x = map.state(order[i], n);
+    Eigen::VectorXd s(static_cast<Eigen::Index>(k));
+    for (std::size_t a = 0; a < k; ++a) {
+      s[static_cast<Eigen::Index>(a)] = (x[map.axes[a].index] - map.axes[a].lower) / (map.axes[a].upper - map.axes[a].lower);
+    }
+    seeds.push_back(s);
+  }
+  const Eigen::VectorXd lower = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(k));
+  const Eigen::VectorXd upper = Eigen::VectorXd::Ones(static_cast<Eigen::Index>(k));
+  const BoxSearchResult result = maximize_over_box(
+      [&](const Eigen::Ref<const Eigen::VectorXd>& s) { return f(to_state(s)); }, nullptr, lower, upper, seeds);
+  outcome.starts = static_cast<int>(seeds.size());
+  outcome.status = result.status;
+  outcome.kkt_error = result.kkt_error;
+  if (result.best_start >= 0) {
+    outcome.value = result.best_value;
+    outcome.state = to_state(result.best_x);
+  }
+  return outcome;
+}
+
+nlohmann::json named(const ExperimentConfig& config, const Eigen::VectorXd& x) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const RegionAxis& axis : config.certificate.axes) out.push_back(x[axis.index] / axis.to_si);
+  return out;
+}
+
+void certify_out(const ExperimentConfig& config, const CertifyOptions& options) {
+  if (!config.certificate.present) {
+    throw std::invalid_argument(config.path + ": --out needs a 'certificate:' section (region, grid, multistart)");
+  }
+  prepare_output_directory(options.out, options.force);
+  const ExperimentSetup setup = make_experiment_setup(config);
+  const int n = setup.model.state_size();
+  const ControllerConfig& controller = certified_controller(config);
+
+  // Along the motions of every controller of the experiment.
+  RunOptions run_options;
+  run_options.certificate = true;
+  nlohmann::json trajectories = nlohmann::json::object();
+  std::string status = "complete", reason;
+  for (const ControllerConfig& c : config.controllers) {
+    const ControllerRun run = run_controller(config, setup, c, run_options);
+    if (run.status != RunStatus::kComplete && status == "complete") {
+      status = to_string(run.status);
+      reason = c.name + ": " + run.reason;
+    }
+    nlohmann::json t = nlohmann::json::array(), v = t, vdot = t, xdx = t, lambda = t;
+    nlohmann::json paths = nlohmann::json::array();
+    for (std::size_t a = 0; a < config.certificate.axes.size(); ++a) paths.push_back(nlohmann::json::array());
+    for (const TrajectorySample& s : run.trajectory.samples) {
+      t.push_back(s.t);
+      v.push_back(s.lyapunov);
+      vdot.push_back(number_or_null(s.vdot));
+      xdx.push_back(number_or_null(s.xdx));
+      lambda.push_back(number_or_null(s.lambda_max));
+      for (std::size_t a = 0; a < config.certificate.axes.size(); ++a) {
+        const RegionAxis& axis = config.certificate.axes[a];
+        paths[a].push_back(s.x[axis.index] / axis.to_si);
+      }
+    }
+    trajectories[c.name] = {{"t", t}, {"V", v}, {"Vdot", vdot}, {"xDx", xdx}, {"lambda_max", lambda}, {"named", paths}};
+  }
+
+  // Over the box.
+  CertificateEvaluator evaluator(setup.model, controller.Q, controller.R, controller.backend);
+  std::vector<RegionAxisSpec> specs;
+  std::vector<int> indices;
+  for (std::size_t a = 0; a < config.certificate.axes.size(); ++a) {
+    const RegionAxis& axis = config.certificate.axes[a];
+    specs.push_back({axis.index, axis.lower * axis.to_si, axis.upper * axis.to_si, config.certificate.grid[a]});
+    indices.push_back(axis.index);
+  }
+  const RegionMap map = evaluate_region(evaluator, specs);
+  std::vector<std::string> names;
+  for (int i = 0; i < n; ++i) {
+    const int nj = n / 2;
+    names.push_back(i < nj ? "dq_" + std::to_string(i + 1) : "dqdot_" + std::to_string(i - nj + 1));
+  }
+  const MapExactness exactness = map_exactness(setup.model, indices, names);
+
+  // Worst cases by Ipopt multistart from the grid's worst points (an unsolvable state ends its start).
+  const auto lambda_at = [&](const Eigen::VectorXd& x) {
+    const CertificatePoint p = evaluator.at(x);
+    if (!p.ok()) throw std::runtime_error(p.detail);
+    return p.lambda_max;
+  };
+  const auto rayleigh_at = [&](const Eigen::VectorXd& x) {
+    const CertificatePoint p = evaluator.at(x);
+    if (!p.ok()) throw std::runtime_error(p.detail);
+    const double xx = x.squaredNorm();
+    return xx > 0 ? p.xDx / xx : -std::numeric_limits<double>::infinity();
+  };
+  std::vector<double> rayleigh_grid(map.size(), std::numeric_limits<double>::quiet_NaN());
+  for (std::size_t i = 0; i < map.size(); ++i) {
+    const Eigen::VectorXd x = map.state(i, n);
+    if (std::isfinite(map.normalised_decrease[i]) && x.squaredNorm() > 0) {
+      rayleigh_grid[i] = map.normalised_decrease[i] * map.lyapunov[i] / x.squaredNorm();
+    }
+  }
+  const int starts = config.certificate.multistart;
+  const SearchOutcome worst_lambda = search_worst(map, map.lambda_max, starts, n, lambda_at);
+  const SearchOutcome worst_rayleigh = search_worst(map, rayleigh_grid, starts, n, rayleigh_at);
+  const bool search_improved = worst_lambda.value > map.worst_lambda_max;
+  const double worst_value = search_improved ? worst_lambda.value : map.worst_lambda_max;
+  const Eigen::VectorXd worst_state = search_improved ? worst_lambda.state : map.worst_lambda_state;
+
+  // The initial state of the experiment, its V and whether it lies inside the estimated level.
+  Eigen::VectorXd x0(n);
+  x0 << config.scenario.q_initial - config.scenario.q_target, config.scenario.qdot_initial;
+  const CertificatePoint at_start = evaluator.at(x0);
+
+  nlohmann::json axes = nlohmann::json::array(), labels = axes, bounds = axes, states = axes, grid = axes;
+  for (std::size_t a = 0; a < config.certificate.axes.size(); ++a) {
+    const RegionAxis& axis = config.certificate.axes[a];
+    nlohmann::json values = nlohmann::json::array();
+    for (double v : map.axis_values[a]) values.push_back(v / axis.to_si);
+    axes.push_back(values);
+    labels.push_back(axis.label);
+    bounds.push_back({axis.lower, axis.upper});
+    states.push_back(axis.state);
+    grid.push_back(config.certificate.grid[a]);
+  }
+  // Grids as nested lists for 2 axes, flat lists otherwise.
+  auto shaped = [&](const std::vector<double>& flat) {
+    nlohmann::json out = nlohmann::json::array();
+    if (map.axes.size() == 2) {
+      const std::size_t cols = map.axis_values[1].size();
+      for (std::size_t i = 0; i < map.axis_values[0].size(); ++i) {
+        nlohmann::json row = nlohmann::json::array();
+        for (std::size_t j = 0; j < cols; ++j) row.push_back(number_or_null(flat[i * cols + j]));
+        out.push_back(row);
+      }
+    } else {
+      for (double v : flat) out.push_back(number_or_null(v));
+    }
+    return out;
+  };
+  std::ostringstream resolution;
+  for (std::size_t a = 0; a < map.axes.size(); ++a) resolution << (a ? " × " : "") << config.certificate.grid[a];
+  resolution << " grid over the box; the other states at zero";
+
+  nlohmann::json versions = library_versions();
+  versions["sdre"] = kVersion;
+  const nlohmann::json certificate = {
+      {"status", status},
+      {"reason", reason},
+      {"experiment", config.resolved},
+      {"versions", versions},
+      {"git_revision", kGitRevision},
+      {"controller", controller.name},
+      {"backend", controller.backend},
+      {"Q", matrix_to_json(controller.Q)},
+      {"R", matrix_to_json(controller.R)},
+      {"region",
+       {{"states", states},
+        {"labels", labels},
+        {"bounds", bounds},
+        {"grid", grid},
+        {"axes", axes},
+        {"lambda_max", shaped(map.lambda_max)},
+        {"normalised_decrease", shaped(map.normalised_decrease)},
+        {"exact", exactness.exact},
+        {"exact_reason", exactness.reason},
+        {"worst_lambda_max", worst_value},
+        {"worst_state", vector_to_json(worst_state)},
+        {"worst_state_named", named(config, worst_state)},
+        {"worst_search",
+         {{"method", "grid + Ipopt multistart (" + std::to_string(worst_lambda.starts) + " starts from the grid's worst points)"},
+          {"status", worst_lambda.status},
+          {"kkt_error", number_or_null(worst_lambda.kkt_error)},
+          {"improved_on_grid_by", search_improved ? worst_lambda.value - map.worst_lambda_max : 0.0}}},
+        {"worst_decrease", number_or_null(map.worst_decrease)},
+        {"worst_decrease_state_named", map.worst_decrease_state.size() ? named(config, map.worst_decrease_state) : nlohmann::json(nullptr)},
+        {"worst_xDx_over_xx", number_or_null(std::max(worst_rayleigh.value, grid_max(rayleigh_grid)))},
+        {"worst_xDx_over_xx_search", {{"status", worst_rayleigh.status}, {"kkt_error", number_or_null(worst_rayleigh.kkt_error)}}},
+        {"certified_fraction", map.certified_fraction},
+        {"decrease_fraction", map.decrease_fraction},
+        {"roa_level", map.roa_level ? nlohmann::json(*map.roa_level) : nlohmann::json(nullptr)},
+        {"roa_limited_by", map.roa_violation_level <= map.roa_boundary_level ? "a grid point with xᵀΔXx ≥ 0" : "the boundary of the box"},
+        {"roa_resolution", resolution.str()},
+        {"initial_state_V", at_start.ok() ? nlohmann::json(at_start.V) : nlohmann::json(nullptr)},
+        {"initial_state_named", named(config, x0)}}},
+      {"well_posedness",
+       {{"min_closed_loop_margin", number_or_null(map.min_closed_loop_margin)},
+        {"max_x_condition", number_or_null(map.max_x_condition)},
+        {"unsolved_points", map.unsolved}}},
+      {"trajectories", trajectories},
+      {"caveats",
+       {"The certificate is for the " + std::string("bilinear model (eq. 37)") +
+            ": along the " + to_string(config.plant.model) +
+            " plant, Vdot (what happens) and xᵀΔXx (what the model predicts) differ by the modelling error.",
+        "Theorem 2.1 is for continuous feedback; the loop holds u for one sample (zero-order hold).",
+        "The region results are sampled on a grid and searched locally (Ipopt multistart): a search that "
+        "finds no violation supports the certificate on the box, it does not prove it.",
+        "States not named in the box are held at zero; the region-of-attraction level is estimated on that slice."}}};
+  write_file_atomically(options.out + "/certificate.json", certificate.dump(1) + "\n");
+  const ReportResult report = write_certificate_report(options.out);
+  std::cout << "certificate: " << controller.name << " over " << resolution.str() << "\n"
+            << "  worst lambda_max(DeltaX) = " << worst_value << " at " << named(config, worst_state).dump() << "\n"
+            << "  DeltaX < 0 on " << 100 * map.certified_fraction << " % of the grid, x'DeltaX x < 0 on "
+            << 100 * map.decrease_fraction << " %\n"
+            << "  region-of-attraction level " << (map.roa_level ? std::to_string(*map.roa_level) : "none")
+            << ", V at the initial state " << (at_start.ok() ? std::to_string(at_start.V) : "n/a") << "\n"
+            << "results: " << options.out << "/certificate.json\n"
+            << (report.ok ? "report:  " + report.html_path : "report:  not written: " + report.message) << "\n";
+  if (status != "complete") throw CommandFailure("certificate run " + status + ": " + reason);
+}
+
+}  // namespace
+
+void add_certify_command(CLI::App& app) {
+  auto options = std::make_shared<CertifyOptions>();
+  CLI::App* cmd = app.add_subcommand("certify", "Check Theorem 2.1 (DeltaX(x) < 0) at a state, along motions, over a box");
+  cmd->add_option("experiment", options->experiment, "Experiment file (YAML)")->required();
+  auto* state = cmd->add_option("--state", options->state, "x1,...,xn: one state x = [dq; dq'] in rad and rad/s");
+  auto* out = cmd->add_option("--out", options->out, "Output directory for certificate.json and certificate.html");
+  state->excludes(out);
+  cmd->add_flag("--json", options->json, "With --state: print JSON");
+  cmd->add_flag("--force", options->force, "With --out: overwrite an existing output directory");
+  cmd->callback([options] {
+    const ExperimentConfig config = load_experiment_file(options->experiment);
+    if (!options->state.empty()) {
+      certify_state(config, *options);
+    } else if (!options->out.empty()) {
+      certify_out(config, *options);
+    } else {
+      throw std::invalid_argument("certify: give --state \"x1,...,xn\" or --out DIR");
+    }
+  });
+}
+
+}  // namespace sdre::cli
