@@ -141,6 +141,14 @@ ControllerRun run_controller(const ExperimentConfig& config, const ExperimentSet
     run.trajectory.samples.push_back(std::move(sample));
     run.timing.record_s += seconds_since(phase);
 
+    if (options.check) {
+      std::string why = options.check(run.trajectory.samples.back());
+      if (!why.empty()) {
+        run.status = RunStatus::kFailed;
+        run.reason = std::move(why);
+        break;
+      }
+    }
     if (k == steps) break;
     if (options.stop != nullptr && options.stop->load()) {
       run.status = RunStatus::kInterrupted;

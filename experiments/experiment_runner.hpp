@@ -3,6 +3,7 @@
 // initial state, at each sample t_k = k T the controller computes u from the measured state and
 // the plant is integrated by CVODE to t_{k+1} with u held (zero-order hold).
 #include <atomic>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -52,6 +53,9 @@ struct ControllerRun {
 struct RunOptions {
   bool progress = false;                    // a progress line on stderr
   const std::atomic<bool>* stop = nullptr;  // set (e.g. by SIGINT) to stop after this sample
+  // Called with each recorded sample; a non-empty answer ends the run there as failed with that
+  // reason (a tuning study abandons a diverging run instead of integrating it to the end).
+  std::function<std::string(const TrajectorySample&)> check;
 };
 
 ControllerRun run_controller(const ExperimentConfig& config, const ExperimentSetup& setup,

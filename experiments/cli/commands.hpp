@@ -19,5 +19,6 @@ void add_model_command(CLI::App& app);
 void add_run_command(CLI::App& app);
 void add_care_command(CLI::App& app);
 void add_bench_command(CLI::App& app);
+void add_tune_command(CLI::App& app);
 
 }  // namespace sdre::cli

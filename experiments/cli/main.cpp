@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   sdre::cli::add_run_command(app);
   sdre::cli::add_care_command(app);
   sdre::cli::add_bench_command(app);
+  sdre::cli::add_tune_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
