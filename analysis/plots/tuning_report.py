@@ -92,32 +92,42 @@ def main(argv):
     os.makedirs(figures_dir, exist_ok=True)
     images = []
 
-    # Convergence: best feasible sample-grid settling time so far, and the objective seen.
+    # Convergence: best feasible settling time (sample grid) and objective J so far, and the
+    # least constraint violation so far (right axis). The evaluation axis is the history's order:
+    # a stage's parallel starts one after the other, in start order.
     fig, ax = plt.subplots(figsize=(7, 4))
-    best, best_curve, objective_curve, best_j = math.inf, [], [], math.inf
+    best_t, best_j, least = math.inf, math.inf, math.inf
+    t_curve, j_curve, v_curve = [], [], []
     for h in history:
-        t = h.get("settling_time_s")
-        if h.get("feasible") and t is not None:
-            best = min(best, t)
-        best_curve.append(best if math.isfinite(best) else float("nan"))
-        best_j = min(best_j, h.get("seen", h.get("objective", math.inf)))
-        objective_curve.append(best_j)
+        if h.get("feasible"):
+            if h.get("settling_time_s") is not None:
+                best_t = min(best_t, h["settling_time_s"])
+            best_j = min(best_j, h.get("objective", math.inf))
+        least = min(least, h.get("violation", math.inf))
+        t_curve.append(best_t if math.isfinite(best_t) else float("nan"))
+        j_curve.append(best_j if math.isfinite(best_j) else float("nan"))
+        v_curve.append(least)
     n = list(range(len(history)))
-    ax.step(n, best_curve, where="post", label="best feasible settling time [s]")
-    ax.step(n, objective_curve, where="post", linestyle="--",
-            label="best objective the optimiser saw (J or J + penalty)")
-    stages, last = [], None
+    ax.step(n, t_curve, where="post", label="best feasible settling time [s]")
+    ax.step(n, j_curve, where="post", linestyle="--", label="best feasible objective J [s]")
+    right = ax.twinx()
+    right.step(n, [max(v, 1e-6) for v in v_curve], where="post", color="tab:red", alpha=0.6,
+               label="least violation max g so far (right)")
+    right.set_yscale("log")
+    right.set_ylabel("max normalised constraint g (≤ 0 feasible)")
+    last = None
     for i, h in enumerate(history):
         if h.get("stage") != last:
             last = h.get("stage")
             ax.axvline(i, color="0.8", linewidth=0.8)
-            ax.text(i, 1.0, f" {last}", transform=ax.get_xaxis_transform(), fontsize=7,
-                    va="top", rotation=90, color="0.4")
-    ax.set_yscale("log")
-    ax.set_xlabel("evaluation")
+            ax.text(i + 1, 0.02, last, transform=ax.get_xaxis_transform(), fontsize=7,
+                    color="0.4")
+    ax.set_xlabel("evaluation (history order)")
     ax.set_ylabel("s")
     ax.set_title("Convergence")
-    ax.legend(fontsize=8)
+    lines = ax.get_legend_handles_labels()
+    rlines = right.get_legend_handles_labels()
+    ax.legend(lines[0] + rlines[0], lines[1] + rlines[1], fontsize=8, loc="upper right")
     images.append(("Convergence: best so far against evaluations", figure_png(fig, figures_dir, "convergence")))
     plt.close(fig)
 

@@ -3,7 +3,9 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <filesystem>
+#include <algorithm>
 #include <fstream>
+#include <sstream>
 #include <nlohmann/json.hpp>
 #include <thread>
 
@@ -45,6 +47,26 @@ struct Files {
     study = dir.write("s.yaml", study_yaml);
   }
 };
+
+// A trajectory.csv with its solve_us column removed.
+std::string without_timing(const std::string& path) {
+  std::ifstream in(path);
+  std::string line, out;
+  int skip = -1;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    for (std::string cell; std::getline(ss, cell, ',');) cells.push_back(cell);
+    if (skip < 0) {
+      skip = static_cast<int>(std::find(cells.begin(), cells.end(), "solve_us") - cells.begin());
+    }
+    for (int i = 0; i < static_cast<int>(cells.size()); ++i) {
+      if (i != skip) out += cells[static_cast<std::size_t>(i)] + ",";
+    }
+    out += "\n";
+  }
+  return out;
+}
 
 }  // namespace
 
@@ -230,4 +252,30 @@ TEST_CASE("tuning: best.yaml run by the experiment loader reproduces the study e
   CHECK(config.controllers[1].Q == study.baseline.Q);
   CHECK(config.scenario.q_initial == study.initial_states[0].q);
   CHECK(std::filesystem::exists(out + "/best/summary.json"));
+}
+
+TEST_CASE("tuning: `sdre tune` writes tuning.json, best.yaml, best/ and tuning.html", "[tuning]") {
+  const Files f(study_text("", "  - {algorithm: GN_DIRECT_L, max_evaluations: 6}\n"
+                               "  - {algorithm: LN_BOBYQA, max_evaluations: 4}\n"));
+  const std::string out = f.dir.path("out");
+  const auto r = sdre::test::run_sdre("tune " + f.study + " --out " + out + " --threads 2");
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  CHECK_THAT(r.output, Catch::Contains("reproduces the study: yes"));
+  for (const char* file : {"tuning.json", "best.yaml", "best/summary.json", "best/report.html",
+                           "tuning.html", "figures/convergence.png", "figures/tradeoff.png",
+                           "figures/response.png"}) {
+    CHECK(std::filesystem::exists(out + "/" + file));
+  }
+  // An existing directory is refused without --force (exit code 2, input error).
+  const auto again = sdre::test::run_sdre("tune " + f.study + " --out " + out);
+  CHECK(again.exit_code == 2);
+  // And `sdre run` on best.yaml reproduces the verification run's numbers exactly.
+  const auto rerun = sdre::test::run_sdre("run " + out + "/best.yaml --out " + out +
+                                          "/rerun --no-report --quiet");
+  REQUIRE(rerun.exit_code == 0);
+  // (every column but solve_us, the one timing).
+  const std::string ta = without_timing(out + "/best/tuned/trajectory.csv");
+  CHECK(ta.size() > 1000);
+  CHECK(ta == without_timing(out + "/rerun/tuned/trajectory.csv"));
 }
