@@ -94,8 +94,8 @@ ReportResult write_tuning_report(const std::string& dir) {
   }
   if (run.exit_code != 0) {
     if (report.message.empty()) {
-      report.message = "tuning report: " + script + " exited with code " +
-                       std::to_string(run.exit_code);
+      report.message =
+          "tuning report: " + script + " exited with code " + std::to_string(run.exit_code);
     }
     return report;
   }

@@ -9,6 +9,8 @@
 // BM_Study/W: the whole study of tune.yaml on W threads (one iteration; evaluations as counter).
 #include <benchmark/benchmark.h>
 
+#include <time.h>
+
 #include <cmath>
 #include <thread>
 #include <vector>
@@ -30,11 +32,22 @@ const sdre::TuningStudyConfig& study_with_states() {
     sdre::TuningStudyConfig c = study();
     const double deg = 3.14159265358979323846 / 180.0;
     const Eigen::VectorXd target = c.experiment.scenario.q_target;
-    c.initial_states.push_back({target + Eigen::Vector2d(0.0, -60.0 * deg), c.initial_states[0].qdot});
-    c.initial_states.push_back({target + Eigen::Vector2d(30.0 * deg, 0.0), c.initial_states[0].qdot});
+    c.initial_states.push_back(
+        {target + Eigen::Vector2d(0.0, -60.0 * deg), c.initial_states[0].qdot});
+    c.initial_states.push_back(
+        {target + Eigen::Vector2d(30.0 * deg, 0.0), c.initial_states[0].qdot});
     return c;
   }();
   return s;
+}
+
+// CPU seconds of the whole process (every thread): with the wall time it separates the cost of
+// the parallel code (CPU per evaluation should not grow with W) from how many cores the machine
+// actually gave (wall speed-up).
+double process_cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
 std::vector<Eigen::VectorXd> batch() {
@@ -56,6 +69,7 @@ void BM_EvaluateBatch(benchmark::State& state) {
   const int workers = static_cast<int>(state.range(0));
   const sdre::TuningEvaluator evaluator(study());
   const auto points = batch();
+  const double cpu0 = process_cpu_seconds();
   for (auto _ : state) {
     std::vector<double> objective(points.size());
     std::vector<std::thread> pool;
@@ -70,8 +84,9 @@ void BM_EvaluateBatch(benchmark::State& state) {
     for (auto& t : pool) t.join();
     benchmark::DoNotOptimize(objective.data());
   }
-  state.counters["evaluations_per_s"] = benchmark::Counter(
-      static_cast<double>(points.size() * state.iterations()), benchmark::Counter::kIsRate);
+  const double evaluations = static_cast<double>(points.size() * state.iterations());
+  state.counters["evaluations_per_s"] = benchmark::Counter(evaluations, benchmark::Counter::kIsRate);
+  state.counters["cpu_ms_per_evaluation"] = 1e3 * (process_cpu_seconds() - cpu0) / evaluations;
 }
 BENCHMARK(BM_EvaluateBatch)->Arg(1)->Arg(2)->Arg(4)->UseRealTime()->Unit(benchmark::kMillisecond);
 
@@ -88,8 +103,10 @@ void BM_Study(benchmark::State& state) {
   sdre::TuningOptions options;
   options.threads = static_cast<int>(state.range(0));
   std::size_t evaluations = 0;
+  const double cpu0 = process_cpu_seconds();
   for (auto _ : state) evaluations = sdre::run_tuning_study(study(), options).history.size();
   state.counters["evaluations"] = static_cast<double>(evaluations);
+  state.counters["cpu_s"] = process_cpu_seconds() - cpu0;
 }
 BENCHMARK(BM_Study)->Arg(1)->Arg(2)->Iterations(1)->UseRealTime()->Unit(benchmark::kSecond);
 

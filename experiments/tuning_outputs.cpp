@@ -23,9 +23,8 @@ nlohmann::json verified_run(const TuningStudyConfig& study, const ControllerRun&
   for (const ConstraintValue& c : evaluate_constraints(study, run.trajectory)) {
     const bool satisfied = ok && c.satisfied();
     all = all && satisfied;
-    constraints[c.name] = {{"value", optional_json(c.value)},
-                           {"limit", c.limit},
-                           {"satisfied", satisfied}};
+    constraints[c.name] = {
+        {"value", optional_json(c.value)}, {"limit", c.limit}, {"satisfied", satisfied}};
   }
   return {{"status", to_string(run.status)},
           {"reason", run.reason},

@@ -15,7 +15,7 @@
 namespace sdre {
 
 struct TuningOutputs {
-  nlohmann::json tuning;  // what DIR/tuning.json holds
+  nlohmann::json tuning;       // what DIR/tuning.json holds
   ReportResult run_report;     // DIR/best/report.html
   ReportResult tuning_report;  // DIR/tuning.html
 };

@@ -23,7 +23,7 @@ namespace sdre {
 namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
-constexpr double kFailedG = 10.0;         // every constraint of a failed evaluation
+constexpr double kFailedG = 10.0;          // every constraint of a failed evaluation
 constexpr double kFailedDurations = 10.0;  // J of a failed evaluation, in durations
 
 std::string to_string(QGrouping g) {
@@ -146,8 +146,7 @@ TuningStudyConfig load_tuning_study(const std::string& path) {
   try {
     s.experiment = load_experiment_file(experiment_path);
   } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(experiment_value.where() + ": in the experiment file: " +
-                                e.what());
+    throw std::invalid_argument(experiment_value.where() + ": in the experiment file: " + e.what());
   }
   ExperimentConfig& ex = s.experiment;
   const auto n = ex.scenario.q_target.size();
@@ -214,8 +213,7 @@ TuningStudyConfig load_tuning_study(const std::string& path) {
   }
 
   if (const auto v = root.optional("aggregate")) {
-    s.aggregate =
-        choice<Aggregate>(*v, {{"worst", Aggregate::kWorst}, {"mean", Aggregate::kMean}});
+    s.aggregate = choice<Aggregate>(*v, {{"worst", Aggregate::kWorst}, {"mean", Aggregate::kMean}});
   }
 
   const YamlValue w = root.required("weights");
@@ -226,8 +224,8 @@ TuningStudyConfig load_tuning_study(const std::string& path) {
                                           {"shared", QGrouping::kShared}});
   }
   if (const auto v = w.optional("R")) {
-    s.r_grouping =
-        choice<RGrouping>(*v, {{"per-input", RGrouping::kPerInput}, {"shared", RGrouping::kShared}});
+    s.r_grouping = choice<RGrouping>(
+        *v, {{"per-input", RGrouping::kPerInput}, {"shared", RGrouping::kShared}});
   }
   std::tie(s.q_log10_min, s.q_log10_max) = interval(w.required("Q_log10"));
   if (const auto v = w.optional("R_log10")) {
@@ -250,8 +248,8 @@ TuningStudyConfig load_tuning_study(const std::string& path) {
   }
 
   if (const auto c = root.optional("constraints")) {
-    c->allow_only({"from_time_s", "min_tension_N", "peak_tension_N", "motor_angle_deg",
-                   "elongation_in_fit"});
+    c->allow_only(
+        {"from_time_s", "min_tension_N", "peak_tension_N", "motor_angle_deg", "elongation_in_fit"});
     if (const auto v = c->optional("from_time_s")) {
       s.constraints_from_s = v->as_double();
       if (s.constraints_from_s < 0.0 || s.constraints_from_s >= ex.scenario.duration) {
@@ -265,7 +263,8 @@ TuningStudyConfig load_tuning_study(const std::string& path) {
       try {
         elongation = NstCurve(nst).elongation_for_tension(limit);
       } catch (const std::invalid_argument& e) {
-        v->fail(std::string("a tension the NST reaches inside its fitted range (") + e.what() + ")");
+        v->fail(std::string("a tension the NST reaches inside its fitted range (") + e.what() +
+                ")");
       }
       s.constraints.push_back(
           {"min_tension_N", limit, true, nst.fit_max - nst.fit_min, elongation});
@@ -339,6 +338,12 @@ TuningStudyConfig load_tuning_study(const std::string& path) {
     if (const auto v = st.optional("initial_step")) {
       stage.nlopt.initial_step = Eigen::VectorXd::Constant(1, v->as_positive());  // sized later
     }
+    if (stage.starts > 1 && nlopt_is_global(stage.nlopt.algorithm) &&
+        !nlopt_is_stochastic(stage.nlopt.algorithm)) {
+      st.required("starts").fail("1 start: " + stage.nlopt.algorithm +
+                                 " is deterministic and ignores the start point, so more starts "
+                                 "would repeat the same run");
+    }
     if (nlopt_is_stochastic(stage.nlopt.algorithm) && !st.has("seed")) {
       st.required("seed");  // a stochastic stage is reproducible only with its seed given
     }
@@ -358,56 +363,57 @@ TuningStudyConfig load_tuning_study(const std::string& path) {
 
   nlohmann::json constraints = nlohmann::json::object();
   for (const auto& c : s.constraints) {
-    constraints[c.name] = {{"limit", c.limit}, {"sense", c.lower ? ">=" : "<="}, {"scale", c.scale}};
+    constraints[c.name] = {
+        {"limit", c.limit}, {"sense", c.lower ? ">=" : "<="}, {"scale", c.scale}};
     if (c.name == "min_tension_N") constraints[c.name]["elongation_m"] = c.elongation;
   }
   nlohmann::json stages_json = nlohmann::json::array();
   for (const auto& st : s.stages) {
-    stages_json.push_back({{"algorithm", st.nlopt.algorithm},
-                           {"local_algorithm", st.nlopt.local_algorithm},
-                           {"max_evaluations", st.nlopt.max_evaluations},
-                           {"starts", st.starts},
-                           {"xtol_rel", st.nlopt.xtol_rel},
-                           {"ftol_rel", st.nlopt.ftol_rel},
-                           {"ftol_abs", st.nlopt.ftol_abs},
-                           {"population", st.nlopt.population},
-                           {"seed", st.nlopt.seed},
-                           {"constraints", nlopt_supports_constraints(st.nlopt.algorithm)
-                                               ? "nlopt"
-                                               : "penalty"}});
+    stages_json.push_back(
+        {{"algorithm", st.nlopt.algorithm},
+         {"local_algorithm", st.nlopt.local_algorithm},
+         {"max_evaluations", st.nlopt.max_evaluations},
+         {"starts", st.starts},
+         {"xtol_rel", st.nlopt.xtol_rel},
+         {"ftol_rel", st.nlopt.ftol_rel},
+         {"ftol_abs", st.nlopt.ftol_abs},
+         {"population", st.nlopt.population},
+         {"seed", st.nlopt.seed},
+         {"constraints", nlopt_supports_constraints(st.nlopt.algorithm) ? "nlopt" : "penalty"}});
   }
   nlohmann::json states = nlohmann::json::array();
   for (const auto& st : s.initial_states) {
     states.push_back({{"q_initial_deg", vector_to_json(st.q / kDeg)},
                       {"qdot_initial_deg_s", vector_to_json(st.qdot / kDeg)}});
   }
-  s.resolved = {{"file", path},
-                {"experiment", ex.resolved},
-                {"controller", s.baseline.name},
-                {"duration", ex.scenario.duration},
-                {"settling_band", ex.scenario.settling_band},
-                {"integrator",
-                 {{"rtol", ex.plant.integrator.rtol},
-                  {"atol", ex.plant.integrator.atol},
-                  {"max_steps", ex.plant.integrator.max_steps}}},
-                {"initial_states", states},
-                {"aggregate", to_string(s.aggregate)},
-                {"weights",
-                 {{"Q", to_string(s.q_grouping)},
-                  {"R", to_string(s.r_grouping)},
-                  {"Q_log10", {s.q_log10_min, s.q_log10_max}},
-                  {"R_log10", {s.r_log10_min, s.r_log10_max}},
-                  {"fixed", "the first R group, at the baseline value " +
-                                number(s.baseline.R(0, 0)) + " (scaling Q and R together "
-                                "leaves the gain unchanged)"},
-                  {"variables", dim}}},
-                {"objective",
-                 {{"itae_weight", s.itae_weight},
-                  {"penalty_weight", s.penalty_weight},
-                  {"divergence_factor", s.divergence_factor}}},
-                {"constraints", {{"from_time_s", s.constraints_from_s}, {"limits", constraints}}},
-                {"stages", stages_json},
-                {"threads", s.threads}};
+  s.resolved = {
+      {"file", path},
+      {"experiment", ex.resolved},
+      {"controller", s.baseline.name},
+      {"duration", ex.scenario.duration},
+      {"settling_band", ex.scenario.settling_band},
+      {"integrator",
+       {{"rtol", ex.plant.integrator.rtol},
+        {"atol", ex.plant.integrator.atol},
+        {"max_steps", ex.plant.integrator.max_steps}}},
+      {"initial_states", states},
+      {"aggregate", to_string(s.aggregate)},
+      {"weights",
+       {{"Q", to_string(s.q_grouping)},
+        {"R", to_string(s.r_grouping)},
+        {"Q_log10", {s.q_log10_min, s.q_log10_max}},
+        {"R_log10", {s.r_log10_min, s.r_log10_max}},
+        {"fixed", "the first R group, at the baseline value " + number(s.baseline.R(0, 0)) +
+                      " (scaling Q and R together "
+                      "leaves the gain unchanged)"},
+        {"variables", dim}}},
+      {"objective",
+       {{"itae_weight", s.itae_weight},
+        {"penalty_weight", s.penalty_weight},
+        {"divergence_factor", s.divergence_factor}}},
+      {"constraints", {{"from_time_s", s.constraints_from_s}, {"limits", constraints}}},
+      {"stages", stages_json},
+      {"threads", s.threads}};
   return s;
 }
 
@@ -515,12 +521,18 @@ std::vector<ConstraintValue> evaluate_constraints(const TuningStudyConfig& s,
     v.limit = c.limit;
     if (any) {
       double value = 0.0;
-      if (c.name == "min_tension_N") value = min_tension;
-      else if (c.name == "peak_tension_N") value = max_tension;
-      else if (c.name == "min_motor_angle_deg") value = min_u;
-      else if (c.name == "max_motor_angle_deg") value = max_u;
-      else if (c.name == "min_elongation_m") value = min_l;
-      else if (c.name == "max_elongation_m") value = max_l;
+      if (c.name == "min_tension_N")
+        value = min_tension;
+      else if (c.name == "peak_tension_N")
+        value = max_tension;
+      else if (c.name == "min_motor_angle_deg")
+        value = min_u;
+      else if (c.name == "max_motor_angle_deg")
+        value = max_u;
+      else if (c.name == "min_elongation_m")
+        value = min_l;
+      else if (c.name == "max_elongation_m")
+        value = max_l;
       v.value = value;
       v.g = c.name == "min_tension_N" ? (c.elongation - min_l) / c.scale
                                       : (c.lower ? c.limit - value : value - c.limit) / c.scale;
@@ -615,7 +627,8 @@ TuningEvaluation TuningEvaluator::evaluate(const Eigen::VectorXd& x, int threads
       }
     }
   };
-  const auto workers = static_cast<std::size_t>(std::clamp<long>(threads, 1, static_cast<long>(count)));
+  const auto workers =
+      static_cast<std::size_t>(std::clamp<long>(threads, 1, static_cast<long>(count)));
   if (workers <= 1) {
     work(0, 1);
   } else {
@@ -646,8 +659,8 @@ TuningEvaluation TuningEvaluator::evaluate(const Eigen::VectorXd& x, int threads
     const StateOutcome& st = e.states[i];
     if (!st.ok && !e.failed) {
       e.failed = true;
-      e.reason = (count > 1 ? "initial state " + std::to_string(i) + ": " : std::string()) +
-                 st.reason;
+      e.reason =
+          (count > 1 ? "initial state " + std::to_string(i) + ": " : std::string()) + st.reason;
     }
     const double j = st.smooth_settling_s + s.itae_weight * st.itae;
     worst_j = std::max(worst_j, j);
@@ -662,7 +675,8 @@ TuningEvaluation TuningEvaluator::evaluate(const Eigen::VectorXd& x, int threads
   }
   const bool worst = s.aggregate == Aggregate::kWorst;
   e.objective = worst ? worst_j : sum_j / static_cast<double>(count);
-  if (settled && !e.failed) e.settling_time_s = worst ? worst_t : sum_t / static_cast<double>(count);
+  if (settled && !e.failed)
+    e.settling_time_s = worst ? worst_t : sum_t / static_cast<double>(count);
   e.constraints = e.states[0].constraints;
   for (std::size_t i = 1; i < count; ++i) {
     for (std::size_t c = 0; c < e.constraints.size(); ++c) {
@@ -714,8 +728,8 @@ std::vector<Eigen::VectorXd> best_points(const std::vector<TuningEvaluation>& hi
   for (std::size_t i : order) {
     if (static_cast<int>(points.size()) == k) break;
     const Eigen::VectorXd& x = history[i].x;
-    const bool seen = std::any_of(points.begin(), points.end(),
-                                  [&](const Eigen::VectorXd& p) { return p == x; });
+    const bool seen =
+        std::any_of(points.begin(), points.end(), [&](const Eigen::VectorXd& p) { return p == x; });
     if (!seen) points.push_back(x);
   }
   while (static_cast<int>(points.size()) < k) points.push_back(points.front());
@@ -818,8 +832,8 @@ TuningResult run_tuning_study(const TuningStudyConfig& s, const TuningOptions& o
 
   for (std::size_t i = 0; i < result.history.size(); ++i) {
     const TuningEvaluation& e = result.history[i];
-    if (e.feasible && (!result.best || better_evaluation(e, i, result.history[*result.best],
-                                                         *result.best))) {
+    if (e.feasible &&
+        (!result.best || better_evaluation(e, i, result.history[*result.best], *result.best))) {
       result.best = i;
     }
     const TuningEvaluation& l = result.history[result.least_violating];
@@ -861,10 +875,11 @@ std::string best_experiment_yaml(const TuningStudyConfig& s, const ControllerCon
       << "  duration: " << number(sc.duration) << "\n"
       << "  sample_time: " << number(sc.sample_time) << "\n"
       << "  settling_band: " << number(sc.settling_band) << "\n"
-      << "plant: {model: " << to_string(p.model) << ", coriolis: " << (p.coriolis ? "true" : "false")
+      << "plant: {model: " << to_string(p.model)
+      << ", coriolis: " << (p.coriolis ? "true" : "false")
       << ", switching: " << (p.switching ? "true" : "false")
-      << ", method: " << to_string(p.integrator.method) << ",\n        rtol: "
-      << number(p.integrator.rtol) << ", atol: " << number(p.integrator.atol)
+      << ", method: " << to_string(p.integrator.method)
+      << ",\n        rtol: " << number(p.integrator.rtol) << ", atol: " << number(p.integrator.atol)
       << ", max_steps: " << p.integrator.max_steps << "}\n"
       << "controllers:\n"
       << controller("tuned", tuned) << controller("baseline", s.baseline);
@@ -927,8 +942,7 @@ nlohmann::json tuning_json(const TuningStudyConfig& s, const TuningResult& r,
         }
       }
       b["binding_constraint"] = binding;
-      b["note"] =
-          "no evaluated point satisfies every constraint: this is the least-violating one";
+      b["note"] = "no evaluated point satisfies every constraint: this is the least-violating one";
     }
     out["best"] = b;
     out["feasible_found"] = r.best.has_value();

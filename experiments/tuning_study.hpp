@@ -96,13 +96,13 @@ struct TuningStudyConfig {
   RGrouping r_grouping = RGrouping::kShared;
   double q_log10_min = -6.0, q_log10_max = 2.0;  // bounds of every Q variable
   double r_log10_min = -3.0, r_log10_max = 3.0;  // bounds of the free R variables
-  double itae_weight = 1.0;        // w [s / (rad s²)]
-  double penalty_weight = 10.0;    // for the algorithms without constraints [s]
-  double divergence_factor = 3.0;  // abandon a run once |Δq|∞ > this · |Δq(0)|∞
-  double constraints_from_s = 0.0; // constraint window: samples with t ≥ this
+  double itae_weight = 1.0;                      // w [s / (rad s²)]
+  double penalty_weight = 10.0;                  // for the algorithms without constraints [s]
+  double divergence_factor = 3.0;   // abandon a run once |Δq|∞ > this · |Δq(0)|∞
+  double constraints_from_s = 0.0;  // constraint window: samples with t ≥ this
   std::vector<TuningConstraint> constraints;
   std::vector<TuningStage> stages;
-  int threads = 0;  // 0 = std::thread::hardware_concurrency()
+  int threads = 0;          // 0 = std::thread::hardware_concurrency()
   nlohmann::json resolved;  // the study as run
 };
 
@@ -145,10 +145,10 @@ struct TuningEvaluation {
   bool interrupted = false;
   std::string reason;
   std::vector<StateOutcome> states;
-  std::optional<double> settling_time_s;  // aggregated; empty if a state does not settle
-  double objective = 0.0;                 // J
-  double seen = 0.0;                      // what NLopt saw (J, or J + penalty)
-  double peak_tension_N = 0.0;            // over the states
+  std::optional<double> settling_time_s;     // aggregated; empty if a state does not settle
+  double objective = 0.0;                    // J
+  double seen = 0.0;                         // what NLopt saw (J, or J + penalty)
+  double peak_tension_N = 0.0;               // over the states
   std::vector<ConstraintValue> constraints;  // worst over the states
   bool feasible = false;
   double violation() const;  // max(0, max_i g_i)
@@ -186,7 +186,7 @@ struct StageRun {
 };
 
 struct TuningResult {
-  std::string status = "complete";  // or "interrupted"
+  std::string status = "complete";        // or "interrupted"
   std::vector<TuningEvaluation> history;  // [0] is the baseline
   std::vector<StageRun> runs;
   std::optional<std::size_t> best;  // the best feasible evaluation

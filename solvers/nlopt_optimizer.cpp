@@ -1,21 +1,18 @@
 #include "solvers/nlopt_optimizer.hpp"
 
-#include <nlopt.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <exception>
 #include <limits>
+#include <nlopt.hpp>
 #include <stdexcept>
 
 namespace sdre {
 
 namespace {
 
-bool starts_with(const std::string& s, const char* prefix) {
-  return s.rfind(prefix, 0) == 0;
-}
+bool starts_with(const std::string& s, const char* prefix) { return s.rfind(prefix, 0) == 0; }
 
 // NLopt's enum for a name, or NLOPT_NUM_ALGORITHMS if it has none.
 nlopt_algorithm algorithm_id(const std::string& name) {
@@ -98,9 +95,12 @@ struct Session {
     const bool best_feasible = has_best && !(best_violation > 0.0);
     bool better = !has_best;
     if (has_best) {
-      if (feasible && best_feasible) better = f < best_f;
-      else if (feasible != best_feasible) better = feasible;
-      else better = violation < best_violation;
+      if (feasible && best_feasible)
+        better = f < best_f;
+      else if (feasible != best_feasible)
+        better = feasible;
+      else
+        better = violation < best_violation;
     }
     if (better) {
       has_best = true;
@@ -164,10 +164,10 @@ void nlopt_check_algorithm(const std::string& name) {
   std::string list;
   for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
   const bool gradient = algorithm_id(name) != NLOPT_NUM_ALGORITHMS;
-  throw std::invalid_argument("NLopt algorithm '" + name + "': " +
-                              (gradient ? "needs gradients, which this objective does not have"
-                                        : "unknown") +
-                              "; the derivative-free ones are " + list);
+  throw std::invalid_argument(
+      "NLopt algorithm '" + name +
+      "': " + (gradient ? "needs gradients, which this objective does not have" : "unknown") +
+      "; the derivative-free ones are " + list);
 }
 
 NloptResult nlopt_minimize(const NloptProblem& problem, const NloptSettings& settings,

@@ -41,8 +41,8 @@ struct NloptSettings {
   double ftol_abs = 0.0;               // absolute objective tolerance; 0 = off
   double constraint_tolerance = 0.0;   // NLopt's tol on c(x) ≤ 0 for the constrained algorithms
   int population = 0;                  // CRS2 / ISRES / ESCH population; 0 = NLopt's default
-  Eigen::VectorXd initial_step;        // local algorithms' first step per coordinate; empty = NLopt's
-  unsigned long seed = 0;              // nlopt::srand before the run
+  Eigen::VectorXd initial_step;  // local algorithms' first step per coordinate; empty = NLopt's
+  unsigned long seed = 0;        // nlopt::srand before the run
 };
 
 struct NloptProblem {
@@ -58,11 +58,11 @@ struct NloptResult {
   // there is none, the point of least max_i c_i (ties: the earlier). NLopt's own final x is not
   // used: after a forced stop it is unspecified.
   Eigen::VectorXd x;
-  double f = 0.0;          // f(x)
+  double f = 0.0;               // f(x)
   double max_constraint = 0.0;  // max_i c_i(x) (0 without constraints)
-  std::string status;      // NLopt's result in words: "xtol_reached", "maxeval_reached", ...
-  bool stopped = false;    // ended by the stop request
-  int evaluations = 0;     // callback calls
+  std::string status;           // NLopt's result in words: "xtol_reached", "maxeval_reached", ...
+  bool stopped = false;         // ended by the stop request
+  int evaluations = 0;          // callback calls
 };
 
 // True where NLopt honours inequality constraints (COBYLA, ISRES, AUGLAG, ORIG_DIRECT).

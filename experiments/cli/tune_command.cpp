@@ -49,7 +49,8 @@ void tune(const TuneCommandOptions& options) {
   // by then).
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
-  const TuningOutputs outputs = write_tuning_outputs(options.out, study, result, !options.no_report);
+  const TuningOutputs outputs =
+      write_tuning_outputs(options.out, study, result, !options.no_report);
 
   const nlohmann::json& j = outputs.tuning;
   if (!options.quiet) {
@@ -61,7 +62,8 @@ void tune(const TuneCommandOptions& options) {
                 << "\n";
       std::cout << (result.best ? "best:     settles in " : "least violating (no feasible point): ")
                 << seconds_text(j["best"]["settling_time_s"]);
-      if (!result.best) std::cout << ", binding: " << j["best"]["binding_constraint"].get<std::string>();
+      if (!result.best)
+        std::cout << ", binding: " << j["best"]["binding_constraint"].get<std::string>();
       std::cout << "\n";
     }
     if (j.contains("verification")) {
@@ -71,8 +73,8 @@ void tune(const TuneCommandOptions& options) {
       if (v.contains("speedup")) std::cout << ", speed-up " << v["speedup"].get<double>() << "x";
       std::cout << "; constraints "
                 << (v["tuned"]["all_constraints_satisfied"].get<bool>() ? "all met" : "NOT all met")
-                << "; reproduces the study: "
-                << (v["reproduces_study"].get<bool>() ? "yes" : "NO") << "\n";
+                << "; reproduces the study: " << (v["reproduces_study"].get<bool>() ? "yes" : "NO")
+                << "\n";
     }
     std::cout << "results: " << options.out << "/tuning.json\n";
     if (!options.no_report) {
@@ -82,8 +84,9 @@ void tune(const TuneCommandOptions& options) {
                 << "\n";
     }
   }
-  if (result.status != "complete") throw CommandFailure("tune interrupted; the history so far is in " +
-                                                        options.out + "/tuning.json");
+  if (result.status != "complete")
+    throw CommandFailure("tune interrupted; the history so far is in " + options.out +
+                         "/tuning.json");
 }
 
 }  // namespace

@@ -1,12 +1,12 @@
 #include "experiments/tuning_study.hpp"
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <filesystem>
-#include <algorithm>
 #include <fstream>
-#include <sstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <thread>
 
 #include "core/controller.hpp"
@@ -88,15 +88,19 @@ TEST_CASE("tuning: the study file is read strictly, with file and line in every 
   const Files unknown(study_text("", "  - {algorithm: GN_FOO, max_evaluations: 5}\n"));
   CHECK_THROWS_WITH(sdre::load_tuning_study(unknown.study),
                     Catch::Contains("s.yaml:6") && Catch::Contains("GN_DIRECT_L"));
-  const Files bounds("experiment: e.yaml\nweights: {Q: per-state, R: per-input, Q_log10: [1, 0]}\n"
-                     "stages: [{algorithm: LN_SBPLX, max_evaluations: 3}]\n");
+  const Files repeated(study_text("", "  - {algorithm: GN_DIRECT_L, max_evaluations: 5, starts: 2}\n"));
+  CHECK_THROWS_WITH(sdre::load_tuning_study(repeated.study), Catch::Contains("deterministic"));
+  const Files bounds(
+      "experiment: e.yaml\nweights: {Q: per-state, R: per-input, Q_log10: [1, 0]}\n"
+      "stages: [{algorithm: LN_SBPLX, max_evaluations: 3}]\n");
   CHECK_THROWS_WITH(sdre::load_tuning_study(bounds.study), Catch::Contains("lower < upper"));
 }
 
 TEST_CASE("tuning: the fixed R scale removes a direction that does not change the gain",
           "[tuning]") {
-  const Files f("experiment: e.yaml\nweights: {Q: per-state, R: per-input, Q_log10: [-5, 0], "
-                "R_log10: [-1, 3]}\nstages: [{algorithm: LN_SBPLX, max_evaluations: 3}]\n");
+  const Files f(
+      "experiment: e.yaml\nweights: {Q: per-state, R: per-input, Q_log10: [-5, 0], "
+      "R_log10: [-1, 3]}\nstages: [{algorithm: LN_SBPLX, max_evaluations: 3}]\n");
   const auto study = sdre::load_tuning_study(f.study);
   REQUIRE(sdre::decision_size(study) == 4 + 6 - 1);
   CHECK(sdre::baseline_point(study).isApprox(
@@ -169,10 +173,11 @@ TEST_CASE("tuning: runs on threads sharing one setup repeat the serial runs bit 
 
 TEST_CASE("tuning: a failed evaluation is recorded with its reason and scored infeasible",
           "[tuning]") {
-  const Files f("experiment: e.yaml\nweights: {Q: shared, Q_log10: [-5, 3]}\n"
-                "constraints: {peak_tension_N: 200}\n"
-                "stages: [{algorithm: LN_SBPLX, max_evaluations: 3}]\n",
-                experiment_text("nonlinear", "0.1"));
+  const Files f(
+      "experiment: e.yaml\nweights: {Q: shared, Q_log10: [-5, 3]}\n"
+      "constraints: {peak_tension_N: 200}\n"
+      "stages: [{algorithm: LN_SBPLX, max_evaluations: 3}]\n",
+      experiment_text("nonlinear", "0.1"));
   const auto study = sdre::load_tuning_study(f.study);
   const sdre::TuningEvaluator evaluator(study);
   const auto e = evaluator.evaluate(Eigen::VectorXd::Constant(1, 3.0), 1);  // Q/R = 100
@@ -183,8 +188,7 @@ TEST_CASE("tuning: a failed evaluation is recorded with its reason and scored in
   CHECK(e.constraints[0].g == 10.0);
 }
 
-TEST_CASE("tuning: the same study and seed give the same history on 1 and 2 threads",
-          "[tuning]") {
+TEST_CASE("tuning: the same study and seed give the same history on 1 and 2 threads", "[tuning]") {
   const Files f;
   const auto study = sdre::load_tuning_study(f.study);
   sdre::TuningOptions one, two;
@@ -255,24 +259,25 @@ TEST_CASE("tuning: best.yaml run by the experiment loader reproduces the study e
 }
 
 TEST_CASE("tuning: `sdre tune` writes tuning.json, best.yaml, best/ and tuning.html", "[tuning]") {
-  const Files f(study_text("", "  - {algorithm: GN_DIRECT_L, max_evaluations: 6}\n"
-                               "  - {algorithm: LN_BOBYQA, max_evaluations: 4}\n"));
+  const Files f(study_text("",
+                           "  - {algorithm: GN_DIRECT_L, max_evaluations: 6}\n"
+                           "  - {algorithm: LN_BOBYQA, max_evaluations: 4}\n"));
   const std::string out = f.dir.path("out");
   const auto r = sdre::test::run_sdre("tune " + f.study + " --out " + out + " --threads 2");
   INFO(r.output);
   REQUIRE(r.exit_code == 0);
   CHECK_THAT(r.output, Catch::Contains("reproduces the study: yes"));
-  for (const char* file : {"tuning.json", "best.yaml", "best/summary.json", "best/report.html",
-                           "tuning.html", "figures/convergence.png", "figures/tradeoff.png",
-                           "figures/response.png"}) {
+  for (const char* file :
+       {"tuning.json", "best.yaml", "best/summary.json", "best/report.html", "tuning.html",
+        "figures/convergence.png", "figures/tradeoff.png", "figures/response.png"}) {
     CHECK(std::filesystem::exists(out + "/" + file));
   }
   // An existing directory is refused without --force (exit code 2, input error).
   const auto again = sdre::test::run_sdre("tune " + f.study + " --out " + out);
   CHECK(again.exit_code == 2);
   // And `sdre run` on best.yaml reproduces the verification run's numbers exactly.
-  const auto rerun = sdre::test::run_sdre("run " + out + "/best.yaml --out " + out +
-                                          "/rerun --no-report --quiet");
+  const auto rerun =
+      sdre::test::run_sdre("run " + out + "/best.yaml --out " + out + "/rerun --no-report --quiet");
   REQUIRE(rerun.exit_code == 0);
   // (every column but solve_us, the one timing).
   const std::string ta = without_timing(out + "/best/tuned/trajectory.csv");
