@@ -20,5 +20,6 @@ void add_run_command(CLI::App& app);
 void add_certify_command(CLI::App& app);
 void add_care_command(CLI::App& app);
 void add_bench_command(CLI::App& app);
+void add_tune_command(CLI::App& app);
 
 }  // namespace sdre::cli

@@ -39,7 +39,8 @@ TEST_CASE("CAREX closed-form cases: every backend reaches a forward error within
     sdre::detail::Sb02md slicot(n);
     REQUIRE(slicot.solve(c.A, c.B, c.Q, c.R) == 0);
     const double slicot_error = (slicot.x() - c.X).norm() / c.X.norm();
-    for (const std::string& name : sdre::riccati_solver_names()) {
+    // The direct backends; ipopt-lmi is the slow independent route, checked in ipopt_lmi_test.cpp.
+    for (const std::string name : {"schur", "newton-kleinman"}) {
       // Case 2.4 has Hamiltonian eigenvalues +-sqrt(2) eps = +-1.4e-7 with ||H||_1 ~ 3: genuine,
       // but inside the default imaginary_axis_tolerance (1e-7 ||H||_1, set to reject a Jordan pair
       // on the axis). The collection is run with 1e-9 (see solvers/README.md).
