@@ -29,11 +29,13 @@ struct Paper {
 
 const Paper& paper() {
   static const Paper p = [] {
-    std::ifstream in(std::string(SDRE_SOURCE_DIR) + "/data/benchmarks/nakayama2015-printed-sdre.json");
+    std::ifstream in(std::string(SDRE_SOURCE_DIR) +
+                     "/data/benchmarks/nakayama2015-printed-sdre.json");
     const nlohmann::json j = nlohmann::json::parse(in);
     Paper q{matrix_from_json(j["A"]), matrix_from_json(j["Q"]), matrix_from_json(j["R"]), {}};
     const Eigen::MatrixXd E = matrix_from_json(j["E"]), F2 = matrix_from_json(j["F2"]);
-    for (int k = 0; k < 20; ++k) q.B.push_back(E + F2 * ((-90.0 + 135.0 * k / 1999.0) * M_PI / 180.0));
+    for (int k = 0; k < 20; ++k)
+      q.B.push_back(E + F2 * ((-90.0 + 135.0 * k / 1999.0) * M_PI / 180.0));
     return q;
   }();
   return p;

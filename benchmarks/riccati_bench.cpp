@@ -114,7 +114,8 @@ BENCHMARK(BM_HamiltonianSchur)->Arg(0)->Arg(1);
 void BM_KroneckerLyapunov(benchmark::State& state) {
   const Sweep& s = paper_sweep();
   const Eigen::MatrixXd G = s.B[1000] * s.R.llt().solve(s.B[1000].transpose());
-  const sdre::RiccatiResult r = sdre::make_riccati_solver("schur")->solve({s.A, s.B[1000], s.Q, s.R});
+  const sdre::RiccatiResult r =
+      sdre::make_riccati_solver("schur")->solve({s.A, s.B[1000], s.Q, s.R});
   const Eigen::MatrixXd ac = s.A - G * r.X;
   sdre::LyapunovSettings settings;
   settings.method = state.range(0) != 0 ? sdre::LyapunovMethod::kKronecker

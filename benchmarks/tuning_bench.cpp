@@ -8,7 +8,6 @@
 //   threads — the form of a single NLopt run's evaluations.
 // BM_Study/W: the whole study of tune.yaml on W threads (one iteration; evaluations as counter).
 #include <benchmark/benchmark.h>
-
 #include <time.h>
 
 #include <cmath>
@@ -85,7 +84,8 @@ void BM_EvaluateBatch(benchmark::State& state) {
     benchmark::DoNotOptimize(objective.data());
   }
   const double evaluations = static_cast<double>(points.size() * state.iterations());
-  state.counters["evaluations_per_s"] = benchmark::Counter(evaluations, benchmark::Counter::kIsRate);
+  state.counters["evaluations_per_s"] =
+      benchmark::Counter(evaluations, benchmark::Counter::kIsRate);
   state.counters["cpu_ms_per_evaluation"] = 1e3 * (process_cpu_seconds() - cpu0) / evaluations;
 }
 BENCHMARK(BM_EvaluateBatch)->Arg(1)->Arg(2)->Arg(4)->UseRealTime()->Unit(benchmark::kMillisecond);

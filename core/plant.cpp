@@ -10,6 +10,11 @@ void Plant::jacobian(const Eigen::Ref<const Eigen::VectorXd>&,
   throw std::logic_error("plant '" + name() + "' has no closed-form Jacobian");
 }
 
+void Plant::hold_dynamics(const Eigen::Ref<const Eigen::VectorXd>&, Eigen::Ref<Eigen::MatrixXd>,
+                          Eigen::Ref<Eigen::VectorXd>) const {
+  throw std::logic_error("plant '" + name() + "' is not affine in the state under a held input");
+}
+
 void Plant::switching(const Eigen::Ref<const Eigen::VectorXd>&,
                       const Eigen::Ref<const Eigen::VectorXd>&, Eigen::Ref<Eigen::VectorXd>) const {
 }
@@ -68,6 +73,17 @@ void BilinearPlant::jacobian(const Eigen::Ref<const Eigen::VectorXd>&,
   const auto& f = model_.f();
   for (std::size_t i = 0; i < f.size(); ++i)
     j.col(static_cast<Eigen::Index>(i)).noalias() += f[i] * u;
+}
+
+}  // namespace sdre
+
+namespace sdre {
+
+void BilinearPlant::hold_dynamics(const Eigen::Ref<const Eigen::VectorXd>& u,
+                                  Eigen::Ref<Eigen::MatrixXd> m,
+                                  Eigen::Ref<Eigen::VectorXd> c) const {
+  jacobian(Eigen::VectorXd::Zero(model_.state_size()), u, m);  // ∂f/∂x does not depend on x
+  c.noalias() = model_.e() * u;
 }
 
 }  // namespace sdre

@@ -29,6 +29,11 @@ class Plant {
   virtual void jacobian(const Eigen::Ref<const Eigen::VectorXd>& x,
                         const Eigen::Ref<const Eigen::VectorXd>& u,
                         Eigen::Ref<Eigen::MatrixXd> j) const;
+  // Plants that are affine in x while the input is held, x' = M(u) x + c(u), can be stepped
+  // exactly over a sample (solvers/hold_propagator.hpp).
+  virtual bool affine_under_hold() const { return false; }
+  virtual void hold_dynamics(const Eigen::Ref<const Eigen::VectorXd>& u,
+                             Eigen::Ref<Eigen::MatrixXd> m, Eigen::Ref<Eigen::VectorXd> c) const;
   // Functions whose zero crossings are the surfaces where f is not smooth (tendon kinks).
   virtual int switching_count() const { return 0; }
   virtual void switching(const Eigen::Ref<const Eigen::VectorXd>& x,
@@ -74,6 +79,11 @@ class BilinearPlant final : public Plant {
   void jacobian(const Eigen::Ref<const Eigen::VectorXd>& x,
                 const Eigen::Ref<const Eigen::VectorXd>& u,
                 Eigen::Ref<Eigen::MatrixXd> j) const override;
+
+  // With u held: M = A + [F_1 u, …, F_n u] (A alone for the linear plant), c = E u.
+  bool affine_under_hold() const override { return true; }
+  void hold_dynamics(const Eigen::Ref<const Eigen::VectorXd>& u, Eigen::Ref<Eigen::MatrixXd> m,
+                     Eigen::Ref<Eigen::VectorXd> c) const override;
 
  private:
   BilinearModel model_;

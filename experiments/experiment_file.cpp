@@ -248,8 +248,8 @@ ExperimentConfig load_experiment_file(const std::string& path) {
 
   PlantConfig& p = config.plant;
   if (const auto plant = root.optional("plant")) {
-    plant->allow_only(
-        {"model", "coriolis", "rtol", "atol", "method", "max_steps", "switching", "initial_step"});
+    plant->allow_only({"model", "coriolis", "rtol", "atol", "method", "max_steps", "switching",
+                       "initial_step", "integrator"});
     if (const auto v = plant->optional("model")) {
       p.model = choice<PlantModel>(*v, {{"nonlinear", PlantModel::kNonlinear},
                                         {"bilinear", PlantModel::kBilinear},
@@ -270,6 +270,13 @@ ExperimentConfig load_experiment_file(const std::string& path) {
       p.integrator.initial_step = v->as_positive();
       if (p.integrator.initial_step > s.sample_time)
         v->fail("a first step no longer than the sample time");
+    }
+    if (const auto v = plant->optional("integrator")) {
+      p.exact_hold = choice<bool>(*v, {{"cvode", false}, {"exact", true}});
+      if (p.exact_hold && p.model == PlantModel::kNonlinear) {
+        v->fail(
+            "'cvode' for the nonlinear plant ('exact' steps only the bilinear and linear plants)");
+      }
     }
     if (const auto v = plant->optional("max_steps")) {
       p.integrator.max_steps = static_cast<std::int64_t>(v->as_positive());
@@ -337,6 +344,7 @@ ExperimentConfig load_experiment_file(const std::string& path) {
        {{"model", to_string(p.model)},
         {"coriolis", p.coriolis},
         {"switching", p.switching},
+        {"integrator", std::string(p.exact_hold ? "exact" : "cvode")},
         {"method", to_string(p.integrator.method)},
         {"rtol", p.integrator.rtol},
         {"atol", p.integrator.atol},

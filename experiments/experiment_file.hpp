@@ -43,6 +43,9 @@ struct PlantConfig {
   bool coriolis = true;                // nonlinear plant: keep h(q, q') (the paper drops it)
   OdeIntegratorSettings integrator{};  // rtol, atol, method, max_steps
   bool switching = true;               // nonlinear plant: restart at tendon kinks (root finding)
+  // false: CVODE; true ("integrator: exact"): the matrix-exponential step of a plant that is
+  // affine in x under the held input (the bilinear and linear plants only).
+  bool exact_hold = false;
 };
 
 struct ControllerConfig {

@@ -7,6 +7,7 @@
 
 #include "analysis/certificate.hpp"
 #include "core/controller.hpp"
+#include "solvers/hold_propagator.hpp"
 
 namespace sdre {
 
@@ -105,6 +106,10 @@ ControllerRun run_controller(const ExperimentConfig& config, const ExperimentSet
     };
   }
   OdeIntegrator integrator(n, std::move(functions), integrator_settings);
+  const bool exact = config.plant.exact_hold && plant.affine_under_hold();
+  HoldPropagator propagator(n);
+  Eigen::MatrixXd hold_matrix(n, n);
+  Eigen::VectorXd hold_offset(n);
 
   const ScenarioConfig& s = config.scenario;
   Eigen::VectorXd x(n);
@@ -185,13 +190,23 @@ ControllerRun run_controller(const ExperimentConfig& config, const ExperimentSet
     }
     phase = Clock::now();
     u_held = control.u;
-    const OdeAdvanceResult advanced = integrator.advance(t, t + s.sample_time, x);
+    std::string failure, detail;
+    if (exact) {
+      plant.hold_dynamics(u_held, hold_matrix, hold_offset);
+      propagator.advance(hold_matrix, hold_offset, s.sample_time, x);
+      if (!x.allFinite()) failure = "the state became non-finite";
+    } else {
+      const OdeAdvanceResult advanced = integrator.advance(t, t + s.sample_time, x);
+      if (!advanced.ok()) {
+        failure = "the integrator failed";
+        detail = " (reached t = " + std::to_string(advanced.t_reached) + " s): " + advanced.message;
+      }
+    }
     run.timing.integrate_s += seconds_since(phase);
-    if (!advanced.ok()) {
+    if (!failure.empty()) {
       run.status = RunStatus::kFailed;
       run.reason =
-          "the integrator failed in the sample interval starting at t = " + std::to_string(t) +
-          " s (reached t = " + std::to_string(advanced.t_reached) + " s): " + advanced.message;
+          failure + " in the sample interval starting at t = " + std::to_string(t) + " s" + detail;
       break;
     }
     if (options.progress && k % 50 == 0) {

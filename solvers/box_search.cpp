@@ -45,7 +45,8 @@ class BoxNlp final : public SmoothNlp {
       g(i) = up > down ? -(fu - fd) / (up - down) : 0.0;
     }
   }
-  void constraints(const Eigen::Ref<const Eigen::VectorXd>&, Eigen::Ref<Eigen::VectorXd>) override {}
+  void constraints(const Eigen::Ref<const Eigen::VectorXd>&, Eigen::Ref<Eigen::VectorXd>) override {
+  }
   void jacobian_structure(std::vector<int>&, std::vector<int>&) const override {}
   void jacobian_values(const Eigen::Ref<const Eigen::VectorXd>&,
                        Eigen::Ref<Eigen::VectorXd>) override {}
@@ -69,13 +70,16 @@ BoxSearchResult maximize_over_box(const BoxObjective& f, const BoxGradient& grad
   const Eigen::Index d = lower_in.size();
   if (!f) throw std::invalid_argument("maximize_over_box: f is empty");
   if (d < 1 || upper_in.size() != d)
-    throw std::invalid_argument("maximize_over_box: lower and upper must be non-empty and of one size");
+    throw std::invalid_argument(
+        "maximize_over_box: lower and upper must be non-empty and of one size");
   if (!lower_in.allFinite() || !upper_in.allFinite() || (lower_in.array() > upper_in.array()).any())
-    throw std::invalid_argument("maximize_over_box: the box needs finite bounds with lower <= upper");
+    throw std::invalid_argument(
+        "maximize_over_box: the box needs finite bounds with lower <= upper");
   if (starts.empty()) throw std::invalid_argument("maximize_over_box: starts is empty");
   for (std::size_t k = 0; k < starts.size(); ++k)
     if (starts[k].size() != d || !starts[k].allFinite() ||
-        (starts[k].array() < lower_in.array()).any() || (starts[k].array() > upper_in.array()).any())
+        (starts[k].array() < lower_in.array()).any() ||
+        (starts[k].array() > upper_in.array()).any())
       throw std::invalid_argument("maximize_over_box: start " + std::to_string(k) +
                                   " is not a point of the box");
   const Eigen::VectorXd lower = lower_in, upper = upper_in;

@@ -27,29 +27,29 @@ using BoxGradient = std::function<void(const Eigen::Ref<const Eigen::VectorXd>& 
                                        Eigen::Ref<Eigen::VectorXd> gradient)>;
 
 struct BoxSearchSettings {
-  int max_iterations = 300;         // Ipopt "max_iter" per start
-  double tolerance = 1e-9;          // Ipopt "tol" (scaled KKT error)
-  double fd_relative_step = 1e-5;   // finite-difference step (see above) without a gradient
+  int max_iterations = 300;        // Ipopt "max_iter" per start
+  double tolerance = 1e-9;         // Ipopt "tol" (scaled KKT error)
+  double fd_relative_step = 1e-5;  // finite-difference step (see above) without a gradient
 };
 
 struct BoxStartResult {
   Eigen::VectorXd start;
-  Eigen::VectorXd x;        // Ipopt's final point (NaN if it returned none)
-  double value = 0.0;       // f(x) (NaN if not evaluated)
-  bool solved = false;      // Ipopt converged from this start and no callback threw
-  std::string status;       // Ipopt's status in words (with the callback's error if one threw)
+  Eigen::VectorXd x;    // Ipopt's final point (NaN if it returned none)
+  double value = 0.0;   // f(x) (NaN if not evaluated)
+  bool solved = false;  // Ipopt converged from this start and no callback threw
+  std::string status;   // Ipopt's status in words (with the callback's error if one threw)
   int iterations = 0;
-  double kkt_error = 0.0;   // Ipopt's unscaled KKT error at x
-  std::string error;        // what a throwing callback said; empty if none threw
+  double kkt_error = 0.0;  // Ipopt's unscaled KKT error at x
+  std::string error;       // what a throwing callback said; empty if none threw
 };
 
 struct BoxSearchResult {
-  Eigen::VectorXd best_x;        // the best solved start's x (else the best finite x; else NaN)
+  Eigen::VectorXd best_x;  // the best solved start's x (else the best finite x; else NaN)
   double best_value = 0.0;
-  int best_start = -1;           // index into starts; -1 if no start gave a finite value
-  bool solved = false;           // the best start converged
-  std::string status;            // its status in words
-  double kkt_error = 0.0;        // its KKT error
+  int best_start = -1;     // index into starts; -1 if no start gave a finite value
+  bool solved = false;     // the best start converged
+  std::string status;      // its status in words
+  double kkt_error = 0.0;  // its KKT error
   std::vector<BoxStartResult> starts;
 };
 

@@ -141,7 +141,8 @@ double exact_line_search(double alpha, double beta, double gamma) {
   if (alpha > 0.0 && std::abs(beta) <= 1e-4 * alpha && gamma <= 1e-4 * alpha) {
     double t = 1.0;
     for (int it = 0; it < 3; ++it) {
-      const double d1 = 4 * gamma * t * t * t + 6 * beta * t * t + (2 * alpha - 4 * beta) * t - 2 * alpha;
+      const double d1 =
+          4 * gamma * t * t * t + 6 * beta * t * t + (2 * alpha - 4 * beta) * t - 2 * alpha;
       const double d2 = 12 * gamma * t * t + 12 * beta * t + 2 * alpha - 4 * beta;
       if (!(d2 > 0.0)) break;
       t -= d1 / d2;
@@ -240,7 +241,8 @@ NewtonOutcome NewtonCare::iterate(const PreparedCare& care, const RiccatiSetting
     out.converged = converged;
     if (out.iterations > 0) {
       out.rcond = lyapunov_.rcond();
-      if (!(out.rcond >= lyapunov_.settings().min_rcond)) out.status = RiccatiStatus::kNoConvergence;
+      if (!(out.rcond >= lyapunov_.settings().min_rcond))
+        out.status = RiccatiStatus::kNoConvergence;
     }
     return out;
   };

@@ -32,8 +32,7 @@ std::vector<CarexCase> carex_closed_form_cases() {
   {
     const double d = 1e6, s = std::sqrt(1 + 2 * d);
     cases.push_back({"2.3 (eps=1e6)", mat(2, 2, {0, d, 0, 0}), mat(2, 1, {0, 1}),
-                     Eigen::MatrixXd::Identity(2, 2), mat(1, 1, {1}),
-                     mat(2, 2, {s / d, 1, 1, s})});
+                     Eigen::MatrixXd::Identity(2, 2), mat(1, 1, {1}), mat(2, 2, {s / d, 1, 1, s})});
   }
   {
     const double d = 1e-7, d1 = d + 1;

@@ -12,7 +12,7 @@
 namespace sdre {
 
 struct CarexCase {
-  std::string name;  // "1.1", "2.6 (eps=1e6)", ...
+  std::string name;               // "1.1", "2.6 (eps=1e6)", ...
   Eigen::MatrixXd A, B, Q, R, X;  // G = B R^{-1} B^T; X the closed-form solution
 };
 

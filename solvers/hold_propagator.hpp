@@ -14,8 +14,8 @@ class HoldPropagator {
  public:
   explicit HoldPropagator(int state_size);
   // x ← x(T) for x' = M x + c. Throws std::invalid_argument on sizes or T ≤ 0.
-  void advance(const Eigen::Ref<const Eigen::MatrixXd>& m, const Eigen::Ref<const Eigen::VectorXd>& c,
-               double t, Eigen::Ref<Eigen::VectorXd> x);
+  void advance(const Eigen::Ref<const Eigen::MatrixXd>& m,
+               const Eigen::Ref<const Eigen::VectorXd>& c, double t, Eigen::Ref<Eigen::VectorXd> x);
 
  private:
   int n_;

@@ -34,8 +34,8 @@
 // solve the LMI of A - sigma I for sigma = 1.5, 0.75, ... 0.0234, then 0, each stage from the
 // previous stage's X (for sigma > ||A_s|| X = 0 is stabilising). A warm start is one stage.
 //
-// Start of a stage: Xs0 = the warm start / alpha (or 0), L0 = chol(Ric_s(Xs0) + shift I), the shift the
-// least that makes lambda_min >= 1e-2 ||Ric_s(Xs0)||: a feasible start when Ric_s(Xs0) is that
+// Start of a stage: Xs0 = the warm start / alpha (or 0), L0 = chol(Ric_s(Xs0) + shift I), the shift
+// the least that makes lambda_min >= 1e-2 ||Ric_s(Xs0)||: a feasible start when Ric_s(Xs0) is that
 // definite already (X = 0 with Q > 0), and always a nonsingular L0, so the objective, not a
 // plain Newton iteration on Ric(X) = 0, drives the first steps.
 //

@@ -253,9 +253,9 @@ IpoptOutcome solve_with_ipopt(SmoothNlp& nlp, const IpoptOptions& o) {
   t_inside_ipopt = false;
   out.status = ipopt_status_words(out.status_code);
   if (!out.callback_error.empty()) out.status += " (a callback threw: " + out.callback_error + ")";
-  out.success = out.callback_error.empty() &&
-                (out.status_code == Ipopt::Solve_Succeeded ||
-                 out.status_code == Ipopt::Solved_To_Acceptable_Level);
+  out.success =
+      out.callback_error.empty() && (out.status_code == Ipopt::Solve_Succeeded ||
+                                     out.status_code == Ipopt::Solved_To_Acceptable_Level);
   return out;
 }
 

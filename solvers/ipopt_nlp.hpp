@@ -50,11 +50,11 @@ class SmoothNlp {
 };
 
 struct IpoptOptions {
-  double tol = 1e-10;             // Ipopt "tol": scaled NLP error at convergence
-  double acceptable_tol = 1e-8;   // "acceptable_tol" (after acceptable_iter such iterations)
-  double constr_viol_tol = 1e-10; // "constr_viol_tol": unscaled max |constraint violation|
-  double dual_inf_tol = 1e-8;     // "dual_inf_tol": unscaled max dual infeasibility
-  int max_iterations = 500;       // "max_iter"
+  double tol = 1e-10;              // Ipopt "tol": scaled NLP error at convergence
+  double acceptable_tol = 1e-8;    // "acceptable_tol" (after acceptable_iter such iterations)
+  double constr_viol_tol = 1e-10;  // "constr_viol_tol": unscaled max |constraint violation|
+  double dual_inf_tol = 1e-8;      // "dual_inf_tol": unscaled max dual infeasibility
+  int max_iterations = 500;        // "max_iter"
   // Further options by name, e.g. {"mu_strategy", "adaptive"}; numbers as decimal text.
   std::vector<std::pair<std::string, std::string>> string_options;
   std::vector<std::pair<std::string, double>> numeric_options;

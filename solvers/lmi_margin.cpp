@@ -14,7 +14,8 @@ namespace {
 // Variables [t, vech L]; constraints vech(-(D + t I) - L L^T) = 0.
 class MarginNlp final : public SmoothNlp {
  public:
-  explicit MarginNlp(const Eigen::MatrixXd& d) : v_(static_cast<int>(d.rows())), factor_{v_, 1}, d_(d) {}
+  explicit MarginNlp(const Eigen::MatrixXd& d)
+      : v_(static_cast<int>(d.rows())), factor_{v_, 1}, d_(d) {}
   const detail::Vech& vech() const { return v_; }
   int num_variables() const override { return 1 + v_.size; }
   int num_constraints() const override { return v_.size; }
@@ -81,8 +82,9 @@ LmiMarginResult lmi_negativity_margin(const Eigen::Ref<const Eigen::MatrixXd>& d
                                       const LmiMarginSettings& settings) {
   const Eigen::Index n = delta_x.rows();
   if (n < 1 || delta_x.cols() != n)
-    throw std::invalid_argument("lmi_negativity_margin: delta_x must be square and non-empty, got " +
-                                std::to_string(n) + "x" + std::to_string(delta_x.cols()));
+    throw std::invalid_argument(
+        "lmi_negativity_margin: delta_x must be square and non-empty, got " + std::to_string(n) +
+        "x" + std::to_string(delta_x.cols()));
   if (!delta_x.allFinite())
     throw std::invalid_argument("lmi_negativity_margin: delta_x has a NaN or infinite entry");
   const double scale = delta_x.norm();

@@ -6,7 +6,8 @@
 // solved with Ipopt (solvers/ipopt_nlp.hpp, serialised process-wide) as an equality-constrained
 // NLP with a lower-triangular factor L, Ipopt having no PSD cone:
 //
-//     minimise -t  over (t, vech L)  s.t.  vech(-(D + t I) - L L^T) = 0,   D = Delta X / ||Delta X||_F
+//     minimise -t  over (t, vech L)  s.t.  vech(-(D + t I) - L L^T) = 0,   D = Delta X / ||Delta
+//     X||_F
 //
 // from the strictly feasible start t0 = -2, L0 = chol(2 I - D). Exact Jacobian and Hessian
 // (solvers/lmi_factor.hpp). At the optimum -(D + t* I) is PSD and singular; for a simple
@@ -29,11 +30,11 @@ struct LmiMarginSettings {
 };
 
 struct LmiMarginResult {
-  double margin = 0.0;    // t* (same units as Delta X); NaN when Ipopt failed
-  bool feasible = false;  // solved and margin > certify_tolerance * ||Delta X||_F: Delta X < 0
-  bool solved = false;    // Ipopt converged (solved, or solved to an acceptable level)
-  std::string status;     // Ipopt's status in words
-  int iterations = 0;     // Ipopt iterations
+  double margin = 0.0;     // t* (same units as Delta X); NaN when Ipopt failed
+  bool feasible = false;   // solved and margin > certify_tolerance * ||Delta X||_F: Delta X < 0
+  bool solved = false;     // Ipopt converged (solved, or solved to an acceptable level)
+  std::string status;      // Ipopt's status in words
+  int iterations = 0;      // Ipopt iterations
   double kkt_error = 0.0;  // Ipopt's unscaled KKT error on the normalised problem
   // max_ij |Delta X + t* I + L L^T|_ij / ||Delta X||_F at Ipopt's answer.
   double constraint_violation = 0.0;

@@ -261,7 +261,7 @@ void RiccatiSolver::remember_a(const Eigen::Ref<const Eigen::MatrixXd>& a, bool 
 }
 
 void RiccatiSolver::finish(const PreparedCare& care, RiccatiResult& result,
-                          const double* known_real, const double* known_imag) {
+                           const double* known_real, const double* known_imag) {
   const RiccatiProblem& p = *care.problem;
   result.residual = care_residual(p.A, g_, p.Q, result.X, residual_, work_);
   result.K.noalias() = p.B.transpose() * result.X;

@@ -164,7 +164,8 @@ const StabilisabilityReport& StabilisabilityTest::check_staircase(
   int worst = 0;
   for (int i = 0; i < nu; ++i)
     if (schur_.eigenvalues_real()(i) > schur_.eigenvalues_real()(worst)) worst = i;
-  report_.weakest_mode = {schur_.eigenvalues_real()(worst), std::abs(schur_.eigenvalues_imag()(worst))};
+  report_.weakest_mode = {schur_.eigenvalues_real()(worst),
+                          std::abs(schur_.eigenvalues_imag()(worst))};
   if (report_.weakest_mode.real() >= -margin) report_.stabilisable = false;
   return report_;
 }

@@ -189,8 +189,9 @@ void run_carex(bool json) {
     cases.push_back(row);
   }
   if (json) {
-    std::cout << nlohmann::json{{"benchmark", "carex"}, {"git", kGitRevision}, {"cases", cases}}.dump()
-              << "\n";
+    std::cout
+        << nlohmann::json{{"benchmark", "carex"}, {"git", kGitRevision}, {"cases", cases}}.dump()
+        << "\n";
     return;
   }
   for (const nlohmann::json& c : cases) std::cout << c.dump() << "\n";
@@ -245,7 +246,8 @@ void run_bench(const BenchOptions& o) {
       if (slow_backend(name) && n > 8) continue;
       for (bool warm : {false, true}) {
         double us = 0.0;
-        nlohmann::json c = time_backend(name, slow_backend(name) ? thinned(s, 20) : s, warm, slow_backend(name) ? 1 : sweeps, &us);
+        nlohmann::json c = time_backend(name, slow_backend(name) ? thinned(s, 20) : s, warm,
+                                        slow_backend(name) ? 1 : sweeps, &us);
         c["n"] = n;
         c["ratio_to_sb02md"] = us / sl;
         scaling.push_back(c);

@@ -19,10 +19,10 @@
 #include "experiments/experiment_runner.hpp"
 #include "experiments/json_io.hpp"
 #include "experiments/run_outputs.hpp"
+#include "sdre/version.hpp"
 #include "solvers/box_search.hpp"
 #include "solvers/library_versions.hpp"
 #include "solvers/lmi_margin.hpp"
-#include "sdre/version.hpp"
 
 namespace sdre::cli {
 
@@ -52,11 +52,13 @@ Eigen::VectorXd parse_state(const std::string& text, int n) {
     try {
       std::size_t used = 0;
       values.push_back(std::stod(item, &used));
-      if (item.find_first_not_of(" \t", used) != std::string::npos) throw std::invalid_argument(item);
+      if (item.find_first_not_of(" \t", used) != std::string::npos)
+        throw std::invalid_argument(item);
     } catch (const std::exception&) {
       throw std::invalid_argument("--state: '" + item + "' is not a number");
     }
-    if (!std::isfinite(values.back())) throw std::invalid_argument("--state: entries must be finite");
+    if (!std::isfinite(values.back()))
+      throw std::invalid_argument("--state: entries must be finite");
   }
   if (static_cast<int>(values.size()) != n) {
     throw std::invalid_argument("--state: expected " + std::to_string(n) +
@@ -66,7 +68,9 @@ Eigen::VectorXd parse_state(const std::string& text, int n) {
   return Eigen::Map<const Eigen::VectorXd>(values.data(), n);
 }
 
-nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+nlohmann::json number_or_null(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
 
 double grid_max(const std::vector<double>& values) {
   double best = -std::numeric_limits<double>::infinity();
@@ -101,15 +105,19 @@ void certify_state(const ExperimentConfig& config, const CertifyOptions& options
     return;
   }
   const Eigen::IOFormat fmt(6, 0, "  ", "\n", "    [", "]");
-  std::cout << "controller " << controller.name << " (" << controller.backend << ") at x = "
-            << x.transpose() << "\n";
-  std::cout << "X(x) =\n" << p.X.format(fmt) << "\nXdot (along the model's closed loop) =\n"
-            << p.Xdot.format(fmt) << "\nDeltaX (eq. 2) =\n" << p.DeltaX.format(fmt) << "\n";
-  std::cout << "V = x'Xx = " << p.V << "\nx'DeltaX x = " << p.xDx << (p.xDx < 0 ? "  (V decreases)" : "  (V does not decrease)")
+  std::cout << "controller " << controller.name << " (" << controller.backend
+            << ") at x = " << x.transpose() << "\n";
+  std::cout << "X(x) =\n"
+            << p.X.format(fmt) << "\nXdot (along the model's closed loop) =\n"
+            << p.Xdot.format(fmt) << "\nDeltaX (eq. 2) =\n"
+            << p.DeltaX.format(fmt) << "\n";
+  std::cout << "V = x'Xx = " << p.V << "\nx'DeltaX x = " << p.xDx
+            << (p.xDx < 0 ? "  (V decreases)" : "  (V does not decrease)")
             << "\nlambda_max(DeltaX) = " << p.lambda_max
-            << (p.lambda_max < 0 ? "  (DeltaX < 0: eq. 5 holds)" : "  (DeltaX is not negative definite: eq. 5 fails)")
-            << "\nIpopt LMI margin t* = " << margin.margin << " (" << margin.status << "): "
-            << (margin.feasible ? "feasible" : "infeasible") << "\n";
+            << (p.lambda_max < 0 ? "  (DeltaX < 0: eq. 5 holds)"
+                                 : "  (DeltaX is not negative definite: eq. 5 fails)")
+            << "\nIpopt LMI margin t* = " << margin.margin << " (" << margin.status
+            << "): " << (margin.feasible ? "feasible" : "infeasible") << "\n";
 }
 
 // The grid's worst points seed an Ipopt multistart in coordinates scaled to [0, 1] per axis.
@@ -128,12 +136,14 @@ SearchOutcome search_worst(const RegionMap& map, const std::vector<double>& grid
   std::vector<std::size_t> order(grid_values.size());
   std::iota(order.begin(), order.end(), 0);
   std::erase_if(order, [&](std::size_t i) { return !std::isfinite(grid_values[i]); });
-  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return grid_values[a] > grid_values[b]; });
+  std::sort(order.begin(), order.end(),
+            [&](std::size_t a, std::size_t b) { return grid_values[a] > grid_values[b]; });
   if (order.empty() || starts <= 0) return outcome;
   auto to_state = [&](const Eigen::Ref<const Eigen::VectorXd>& s) {
     Eigen::VectorXd x = Eigen::VectorXd::Zero(n);
     for (std::size_t a = 0; a < k; ++a) {
-      x[map.axes[a].index] = map.axes[a].lower + s[static_cast<Eigen::Index>(a)] * (map.axes[a].upper - map.axes[a].lower);
+      x[map.axes[a].index] = map.axes[a].lower + s[static_cast<Eigen::Index>(a)] *
+                                                     (map.axes[a].upper - map.axes[a].lower);
     }
     return x;
   };
@@ -142,14 +152,16 @@ SearchOutcome search_worst(const RegionMap& map, const std::vector<double>& grid
     const Eigen::VectorXd x = map.state(order[i], n);
     Eigen::VectorXd s(static_cast<Eigen::Index>(k));
     for (std::size_t a = 0; a < k; ++a) {
-      s[static_cast<Eigen::Index>(a)] = (x[map.axes[a].index] - map.axes[a].lower) / (map.axes[a].upper - map.axes[a].lower);
+      s[static_cast<Eigen::Index>(a)] =
+          (x[map.axes[a].index] - map.axes[a].lower) / (map.axes[a].upper - map.axes[a].lower);
     }
     seeds.push_back(s);
   }
   const Eigen::VectorXd lower = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(k));
   const Eigen::VectorXd upper = Eigen::VectorXd::Ones(static_cast<Eigen::Index>(k));
-  const BoxSearchResult result = maximize_over_box(
-      [&](const Eigen::Ref<const Eigen::VectorXd>& s) { return f(to_state(s)); }, nullptr, lower, upper, seeds);
+  const BoxSearchResult result =
+      maximize_over_box([&](const Eigen::Ref<const Eigen::VectorXd>& s) { return f(to_state(s)); },
+                        nullptr, lower, upper, seeds);
   outcome.starts = static_cast<int>(seeds.size());
   outcome.status = result.status;
   outcome.kkt_error = result.kkt_error;
@@ -168,7 +180,8 @@ nlohmann::json named(const ExperimentConfig& config, const Eigen::VectorXd& x) {
 
 void certify_out(const ExperimentConfig& config, const CertifyOptions& options) {
   if (!config.certificate.present) {
-    throw std::invalid_argument(config.path + ": --out needs a 'certificate:' section (region, grid, multistart)");
+    throw std::invalid_argument(
+        config.path + ": --out needs a 'certificate:' section (region, grid, multistart)");
   }
   prepare_output_directory(options.out, options.force);
   const ExperimentSetup setup = make_experiment_setup(config);
@@ -188,7 +201,8 @@ void certify_out(const ExperimentConfig& config, const CertifyOptions& options) 
     }
     nlohmann::json t = nlohmann::json::array(), v = t, vdot = t, xdx = t, lambda = t;
     nlohmann::json paths = nlohmann::json::array();
-    for (std::size_t a = 0; a < config.certificate.axes.size(); ++a) paths.push_back(nlohmann::json::array());
+    for (std::size_t a = 0; a < config.certificate.axes.size(); ++a)
+      paths.push_back(nlohmann::json::array());
     for (const TrajectorySample& s : run.trajectory.samples) {
       t.push_back(s.t);
       v.push_back(s.lyapunov);
@@ -200,7 +214,8 @@ void certify_out(const ExperimentConfig& config, const CertifyOptions& options) 
         paths[a].push_back(s.x[axis.index] / axis.to_si);
       }
     }
-    trajectories[c.name] = {{"t", t}, {"V", v}, {"Vdot", vdot}, {"xDx", xdx}, {"lambda_max", lambda}, {"named", paths}};
+    trajectories[c.name] = {
+        {"t", t}, {"V", v}, {"Vdot", vdot}, {"xDx", xdx}, {"lambda_max", lambda}, {"named", paths}};
   }
 
   // Over the box.
@@ -209,7 +224,8 @@ void certify_out(const ExperimentConfig& config, const CertifyOptions& options) 
   std::vector<int> indices;
   for (std::size_t a = 0; a < config.certificate.axes.size(); ++a) {
     const RegionAxis& axis = config.certificate.axes[a];
-    specs.push_back({axis.index, axis.lower * axis.to_si, axis.upper * axis.to_si, config.certificate.grid[a]});
+    specs.push_back(
+        {axis.index, axis.lower * axis.to_si, axis.upper * axis.to_si, config.certificate.grid[a]});
     indices.push_back(axis.index);
   }
   const RegionMap map = evaluate_region(evaluator, specs);
@@ -220,7 +236,8 @@ void certify_out(const ExperimentConfig& config, const CertifyOptions& options) 
   }
   const MapExactness exactness = map_exactness(setup.model, indices, names);
 
-  // Worst cases by Ipopt multistart from the grid's worst points (an unsolvable state ends its start).
+  // Worst cases by Ipopt multistart from the grid's worst points (an unsolvable state ends its
+  // start).
   const auto lambda_at = [&](const Eigen::VectorXd& x) {
     const CertificatePoint p = evaluator.at(x);
     if (!p.ok()) throw std::runtime_error(p.detail);
@@ -251,7 +268,8 @@ void certify_out(const ExperimentConfig& config, const CertifyOptions& options) 
   x0 << config.scenario.q_initial - config.scenario.q_target, config.scenario.qdot_initial;
   const CertificatePoint at_start = evaluator.at(x0);
 
-  nlohmann::json axes = nlohmann::json::array(), labels = axes, bounds = axes, states = axes, grid = axes;
+  nlohmann::json axes = nlohmann::json::array(), labels = axes, bounds = axes, states = axes,
+                 grid = axes;
   for (std::size_t a = 0; a < config.certificate.axes.size(); ++a) {
     const RegionAxis& axis = config.certificate.axes[a];
     nlohmann::json values = nlohmann::json::array();
@@ -278,7 +296,8 @@ void certify_out(const ExperimentConfig& config, const CertifyOptions& options) 
     return out;
   };
   std::ostringstream resolution;
-  for (std::size_t a = 0; a < map.axes.size(); ++a) resolution << (a ? " × " : "") << config.certificate.grid[a];
+  for (std::size_t a = 0; a < map.axes.size(); ++a)
+    resolution << (a ? " × " : "") << config.certificate.grid[a];
   resolution << " grid over the box; the other states at zero";
 
   nlohmann::json versions = library_versions();
@@ -307,18 +326,27 @@ void certify_out(const ExperimentConfig& config, const CertifyOptions& options) 
         {"worst_state", vector_to_json(worst_state)},
         {"worst_state_named", named(config, worst_state)},
         {"worst_search",
-         {{"method", "grid + Ipopt multistart (" + std::to_string(worst_lambda.starts) + " starts from the grid's worst points)"},
+         {{"method", "grid + Ipopt multistart (" + std::to_string(worst_lambda.starts) +
+                         " starts from the grid's worst points)"},
           {"status", worst_lambda.status},
           {"kkt_error", number_or_null(worst_lambda.kkt_error)},
-          {"improved_on_grid_by", search_improved ? worst_lambda.value - map.worst_lambda_max : 0.0}}},
+          {"improved_on_grid_by",
+           search_improved ? worst_lambda.value - map.worst_lambda_max : 0.0}}},
         {"worst_decrease", number_or_null(map.worst_decrease)},
-        {"worst_decrease_state_named", map.worst_decrease_state.size() ? named(config, map.worst_decrease_state) : nlohmann::json(nullptr)},
-        {"worst_xDx_over_xx", number_or_null(std::max(worst_rayleigh.value, grid_max(rayleigh_grid)))},
-        {"worst_xDx_over_xx_search", {{"status", worst_rayleigh.status}, {"kkt_error", number_or_null(worst_rayleigh.kkt_error)}}},
+        {"worst_decrease_state_named", map.worst_decrease_state.size()
+                                           ? named(config, map.worst_decrease_state)
+                                           : nlohmann::json(nullptr)},
+        {"worst_xDx_over_xx",
+         number_or_null(std::max(worst_rayleigh.value, grid_max(rayleigh_grid)))},
+        {"worst_xDx_over_xx_search",
+         {{"status", worst_rayleigh.status},
+          {"kkt_error", number_or_null(worst_rayleigh.kkt_error)}}},
         {"certified_fraction", map.certified_fraction},
         {"decrease_fraction", map.decrease_fraction},
         {"roa_level", map.roa_level ? nlohmann::json(*map.roa_level) : nlohmann::json(nullptr)},
-        {"roa_limited_by", map.roa_violation_level <= map.roa_boundary_level ? "a grid point with xᵀΔXx ≥ 0" : "the boundary of the box"},
+        {"roa_limited_by", map.roa_violation_level <= map.roa_boundary_level
+                               ? "a grid point with xᵀΔXx ≥ 0"
+                               : "the boundary of the box"},
         {"roa_resolution", resolution.str()},
         {"initial_state_V", at_start.ok() ? nlohmann::json(at_start.V) : nlohmann::json(nullptr)},
         {"initial_state_named", named(config, x0)}}},
@@ -328,23 +356,32 @@ void certify_out(const ExperimentConfig& config, const CertifyOptions& options) 
         {"unsolved_points", map.unsolved}}},
       {"trajectories", trajectories},
       {"caveats",
-       {"The certificate is for the " + std::string("bilinear model (eq. 37)") +
-            ": along the " + to_string(config.plant.model) +
-            " plant, Vdot (what happens) and xᵀΔXx (what the model predicts) differ by the modelling error.",
-        "Theorem 2.1 is for continuous feedback; the loop holds u for one sample (zero-order hold).",
-        "The region results are sampled on a grid and searched locally (Ipopt multistart): a search that "
+       {"The certificate is for the " + std::string("bilinear model (eq. 37)") + ": along the " +
+            to_string(config.plant.model) +
+            " plant, Vdot (what happens) and xᵀΔXx (what the model predicts) differ by the "
+            "modelling error.",
+        "Theorem 2.1 is for continuous feedback; the loop holds u for one sample (zero-order "
+        "hold).",
+        "The region results are sampled on a grid and searched locally (Ipopt multistart): a "
+        "search that "
         "finds no violation supports the certificate on the box, it does not prove it.",
-        "States not named in the box are held at zero; the region-of-attraction level is estimated on that slice."}}};
+        "States not named in the box are held at zero; the region-of-attraction level is estimated "
+        "on that slice."}}};
   write_file_atomically(options.out + "/certificate.json", certificate.dump(1) + "\n");
   const ReportResult report = write_certificate_report(options.out);
   std::cout << "certificate: " << controller.name << " over " << resolution.str() << "\n"
-            << "  worst lambda_max(DeltaX) = " << worst_value << " at " << named(config, worst_state).dump() << "\n"
-            << "  DeltaX < 0 on " << 100 * map.certified_fraction << " % of the grid, x'DeltaX x < 0 on "
-            << 100 * map.decrease_fraction << " %\n"
-            << "  region-of-attraction level " << (map.roa_level ? std::to_string(*map.roa_level) : "none")
-            << ", V at the initial state " << (at_start.ok() ? std::to_string(at_start.V) : "n/a") << "\n"
+            << "  worst lambda_max(DeltaX) = " << worst_value << " at "
+            << named(config, worst_state).dump() << "\n"
+            << "  DeltaX < 0 on " << 100 * map.certified_fraction
+            << " % of the grid, x'DeltaX x < 0 on " << 100 * map.decrease_fraction << " %\n"
+            << "  region-of-attraction level "
+            << (map.roa_level ? std::to_string(*map.roa_level) : "none")
+            << ", V at the initial state " << (at_start.ok() ? std::to_string(at_start.V) : "n/a")
+            << "\n"
             << "results: " << options.out << "/certificate.json\n"
-            << (report.ok ? "report:  " + report.html_path : "report:  not written: " + report.message) << "\n";
+            << (report.ok ? "report:  " + report.html_path
+                          : "report:  not written: " + report.message)
+            << "\n";
   if (status != "complete") throw CommandFailure("certificate run " + status + ": " + reason);
 }
 
@@ -352,10 +389,13 @@ void certify_out(const ExperimentConfig& config, const CertifyOptions& options) 
 
 void add_certify_command(CLI::App& app) {
   auto options = std::make_shared<CertifyOptions>();
-  CLI::App* cmd = app.add_subcommand("certify", "Check Theorem 2.1 (DeltaX(x) < 0) at a state, along motions, over a box");
+  CLI::App* cmd = app.add_subcommand(
+      "certify", "Check Theorem 2.1 (DeltaX(x) < 0) at a state, along motions, over a box");
   cmd->add_option("experiment", options->experiment, "Experiment file (YAML)")->required();
-  auto* state = cmd->add_option("--state", options->state, "x1,...,xn: one state x = [dq; dq'] in rad and rad/s");
-  auto* out = cmd->add_option("--out", options->out, "Output directory for certificate.json and certificate.html");
+  auto* state = cmd->add_option("--state", options->state,
+                                "x1,...,xn: one state x = [dq; dq'] in rad and rad/s");
+  auto* out = cmd->add_option("--out", options->out,
+                              "Output directory for certificate.json and certificate.html");
   state->excludes(out);
   cmd->add_flag("--json", options->json, "With --state: print JSON");
   cmd->add_flag("--force", options->force, "With --out: overwrite an existing output directory");

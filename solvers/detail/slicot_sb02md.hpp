@@ -46,7 +46,8 @@ class Sb02md {
     return solve_g(a, g_, q);
   }
   // With G given (CAREX states its cases with G).
-  int solve_g(const Eigen::Ref<const Eigen::MatrixXd>& a, const Eigen::Ref<const Eigen::MatrixXd>& g,
+  int solve_g(const Eigen::Ref<const Eigen::MatrixXd>& a,
+              const Eigen::Ref<const Eigen::MatrixXd>& g,
               const Eigen::Ref<const Eigen::MatrixXd>& q) {
     a_ = a;
     if (g.data() != g_.data()) g_ = g;

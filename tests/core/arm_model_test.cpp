@@ -59,7 +59,7 @@ TEST_CASE("arm: the planar-serial mass matrix is the chain's kinetic energy", "[
   const Eigen::Matrix3d m = arm.mass_matrix(q);
   CHECK((m - m.transpose()).norm() == 0.0);
   CHECK(m.llt().info() == Eigen::Success);
-  for (const Eigen::Vector3d qdot :
+  for (const Eigen::Vector3d& qdot :
        {Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0.3, -2, 0.5), Eigen::Vector3d(-1, 1, 2)}) {
     CHECK(0.5 * qdot.dot(m * qdot) == Approx(kinetic_energy(p, q, qdot)).epsilon(1e-8));
   }

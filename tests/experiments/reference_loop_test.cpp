@@ -89,3 +89,38 @@ TEST_CASE("SDRE loop on the bilinear plant matches SciPy + RK4 and is backend-ag
   // Not vacuous: the arm did move through the whole range.
   CHECK(std::abs(reference.back()[2]) < 1e-3);
 }
+
+TEST_CASE("the exact hold step of the bilinear plant agrees with CVODE", "[runner][reference]") {
+  const sdre::test::TempDir dir;
+  auto config = paper_on_bilinear_plant(dir);
+  config.controllers.resize(1);
+  config.scenario.duration = 0.3;
+  const auto setup = sdre::make_experiment_setup(config);
+  const auto cvode = sdre::run_controller(config, setup, config.controllers[0]);
+  config.plant.exact_hold = true;
+  const auto exact = sdre::run_controller(config, setup, config.controllers[0]);
+  REQUIRE(cvode.status == sdre::RunStatus::kComplete);
+  REQUIRE(exact.status == sdre::RunStatus::kComplete);
+  CHECK(exact.integrator.steps == 0);  // CVODE was not used
+  double gap = 0.0;
+  for (std::size_t k = 0; k < cvode.trajectory.samples.size(); ++k) {
+    gap = std::max(gap, (cvode.trajectory.samples[k].x - exact.trajectory.samples[k].x)
+                            .head(2)
+                            .cwiseAbs()
+                            .maxCoeff());
+  }
+  INFO("largest joint-angle gap: " << gap << " rad");
+  CHECK(gap < 1e-7);  // CVODE at rtol 1e-10 over 300 restarts
+  CHECK(gap > 0.0);   // two different integrations
+}
+
+TEST_CASE("plant integrator 'exact' is for affine plants only", "[experiment-file][errors]") {
+  const sdre::test::TempDir dir;
+  const std::string text =
+      "arm: " + sdre::test::source_path("data/arms/nakayama2015-printed.yaml") +
+      "\nscenario: {q_initial_deg: [-45, 0], duration: 0.1}\nplant: {model: nonlinear, "
+      "integrator: exact}\ncontrollers: [{name: A, kind: lqr, Q: 1, R: 1}]\n";
+  CHECK_THROWS_WITH(
+      sdre::load_experiment_file(dir.write("e.yaml", text)),
+      Catch::Contains("plant.integrator") && Catch::Contains("only the bilinear and linear"));
+}

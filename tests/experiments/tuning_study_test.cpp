@@ -88,7 +88,8 @@ TEST_CASE("tuning: the study file is read strictly, with file and line in every 
   const Files unknown(study_text("", "  - {algorithm: GN_FOO, max_evaluations: 5}\n"));
   CHECK_THROWS_WITH(sdre::load_tuning_study(unknown.study),
                     Catch::Contains("s.yaml:6") && Catch::Contains("GN_DIRECT_L"));
-  const Files repeated(study_text("", "  - {algorithm: GN_DIRECT_L, max_evaluations: 5, starts: 2}\n"));
+  const Files repeated(
+      study_text("", "  - {algorithm: GN_DIRECT_L, max_evaluations: 5, starts: 2}\n"));
   CHECK_THROWS_WITH(sdre::load_tuning_study(repeated.study), Catch::Contains("deterministic"));
   const Files bounds(
       "experiment: e.yaml\nweights: {Q: per-state, R: per-input, Q_log10: [1, 0]}\n"

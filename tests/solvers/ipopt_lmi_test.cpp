@@ -153,7 +153,8 @@ TEST_CASE("ipopt-lmi reports Ipopt's failure as no convergence, in words, with N
   sdre::RiccatiSettings s;
   s.max_iterations = 0;  // Ipopt max_iter = 10 * 0
   const Care c = random_care(3, 1, 5);
-  const sdre::RiccatiResult r = sdre::make_riccati_solver("ipopt-lmi", s)->solve({c.A, c.B, c.Q, c.R});
+  const sdre::RiccatiResult r =
+      sdre::make_riccati_solver("ipopt-lmi", s)->solve({c.A, c.B, c.Q, c.R});
   CHECK(r.status == sdre::RiccatiStatus::kNoConvergence);
   CHECK(r.detail.find("Ipopt: maximum number of iterations exceeded") != std::string::npos);
   CHECK(r.X.array().isNaN().all());
@@ -228,7 +229,8 @@ TEST_CASE("box search finds the global maximum of a sum of Gaussians, with and w
   starts[1] = VectorXd::Constant(2, 1.2);   // in b's basin
   for (bool exact : {true, false}) {
     INFO((exact ? "exact gradient" : "finite differences"));
-    const sdre::BoxSearchResult r = sdre::maximize_over_box(f, exact ? grad : sdre::BoxGradient{}, lo, hi, starts);
+    const sdre::BoxSearchResult r =
+        sdre::maximize_over_box(f, exact ? grad : sdre::BoxGradient{}, lo, hi, starts);
     REQUIRE(r.solved);
     CHECK(r.best_start == 1);
     CHECK((r.best_x - b).norm() <= 1e-6);
@@ -287,12 +289,14 @@ TEST_CASE("box search: exceptions in callbacks are recorded, never thrown throug
 
 TEST_CASE("concurrent Ipopt solves from several threads equal sequential ones") {
   std::vector<MatrixXd> margins;
-  for (int k = 0; k < 8; ++k) margins.push_back(random_symmetric(3 + k % 3, 300u + k, k % 2 ? 1.0 : -4.0));
+  for (int k = 0; k < 8; ++k)
+    margins.push_back(random_symmetric(3 + k % 3, 300u + k, k % 2 ? 1.0 : -4.0));
   const Care care = random_care(3, 2, 77);
   std::vector<double> sequential;
   for (const MatrixXd& d : margins) sequential.push_back(sdre::lmi_negativity_margin(d).margin);
   const long lmi_before = sdre::ipopt_solve_count();
-  const MatrixXd x_sequential = sdre::make_riccati_solver("ipopt-lmi")->solve({care.A, care.B, care.Q, care.R}).X;
+  const MatrixXd x_sequential =
+      sdre::make_riccati_solver("ipopt-lmi")->solve({care.A, care.B, care.Q, care.R}).X;
   const long per_lmi = sdre::ipopt_solve_count() - lmi_before;  // the continuation's stages
   CHECK(per_lmi >= 1);
 
@@ -308,7 +312,8 @@ TEST_CASE("concurrent Ipopt solves from several threads equal sequential ones") 
     });
   }
   for (std::thread& th : threads) th.join();
-  CHECK(sdre::ipopt_solve_count() - before == kThreads * (static_cast<long>(margins.size()) + per_lmi));
+  CHECK(sdre::ipopt_solve_count() - before ==
+        kThreads * (static_cast<long>(margins.size()) + per_lmi));
   for (int t = 0; t < kThreads; ++t) {
     CHECK(got[t] == sequential);  // bitwise: the same serialised computation
     CHECK(x[t] == x_sequential);

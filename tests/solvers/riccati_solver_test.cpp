@@ -17,6 +17,10 @@
 namespace {
 
 // Counting global allocator: a test switches counting on around the code it measures.
+// GCC 12 flags free() in the replaced operator delete as mismatched with operator new, though the
+// replacement new below allocates with malloc: a false positive of -Wmismatched-new-delete.
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+
 std::atomic<long> g_allocations{0};
 thread_local bool g_counting = false;
 
