@@ -26,6 +26,12 @@ demo: build
 	@echo
 	@echo "== Nakayama (2015) section 5: SDRE vs LQR on the nonlinear arm"
 	@$(BUILD)/bin/sdre run experiments/nakayama2015/paper.yaml --out $(OUT)/nakayama2015/paper --force
+	@echo
+	@echo "== Theorem 2.1 along the runs and over a box of (dq_2, dqdot_2)"
+	@$(BUILD)/bin/sdre certify experiments/nakayama2015/certificate.yaml --out $(OUT)/nakayama2015/certificate --force
+	@echo
+	@echo "Reports: $(OUT)/nakayama2015/paper/report.html"
+	@echo "         $(OUT)/nakayama2015/certificate/certificate.html"
 
 bench: build
 	@for b in $(BUILD)/benchmarks/*_bench; do echo "== $$b"; $$b; done
@@ -39,7 +45,7 @@ clean:
 # Every experiment of the paper's folder (paper.yaml and its variants), with reports.
 study-nakayama2015: build
 	@for e in experiments/nakayama2015/*.yaml; do \
-	  case $$e in *tune*|*certif*) continue;; esac; \
+	  case $$e in *tune*|*certificate*) continue;; esac; \
 	  n=$$(basename $$e .yaml); echo "== $$n"; \
 	  $(BUILD)/bin/sdre run $$e --out $(OUT)/nakayama2015/$$n --force || true; done
 

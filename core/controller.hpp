@@ -70,7 +70,13 @@ class LqrController final : public Controller {
 struct SdreControllerSettings {
   FailurePolicy on_failure = FailurePolicy::kHoldLastGain;  // see FailurePolicy
   bool warm_start = true;     // pass the previous sample's X to the backend
-  RiccatiSettings riccati{};  // the backend's settings
+  // The backend's settings. The loop needs X and K only, so the closed-loop eigenvalues (a Schur
+  // form per sample, about a fifth of a warm solve) are not computed unless asked for.
+  RiccatiSettings riccati = [] {
+    RiccatiSettings s;
+    s.compute_closed_loop_eigenvalues = false;
+    return s;
+  }();
 };
 
 class SdreController final : public Controller {

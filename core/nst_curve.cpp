@@ -191,7 +191,7 @@ double NstCurve::elongation_for_stiffness(double stiffness) const {
   const double lo = settings_.fit_min;
   const double hi = settings_.fit_max;
   // Scan for the first crossing of the slope from below, then bisect inside that cell.
-  constexpr int kGrid = 20000;
+  constexpr int kGrid = 2000;  // 6 µm cells on a 12 mm fit; the crossing is then bisected
   double previous_l = lo;
   double previous = this->stiffness(lo) - stiffness;
   for (int i = 1; i <= kGrid; ++i) {
