@@ -34,7 +34,7 @@ demo: build
 	@echo "         $(OUT)/nakayama2015/certificate/certificate.html"
 
 bench: build
-	@for b in $(BUILD)/benchmarks/*_bench; do echo "== $$b"; $$b; done
+	@for b in $(BUILD)/bin/*_bench; do echo "== $$b"; $$b; done
 
 format:
 	@clang-format -i $$(git ls-files '*.cpp' '*.hpp')

@@ -3,7 +3,7 @@
 // visited in order, n = 4, m = 6), for every backend cold and warm (warm: the previous sample's X
 // as the start, as the SDRE controller does) and for SLICOT SB02MD in the same process. One
 // benchmark iteration is one solve; the sweep is cycled. Counters: Newton steps per solve.
-// Compare ratios within one run (the machine is shared): `build/benchmarks/riccati_bench
+// Compare ratios within one run (the machine is shared): `build/bin/riccati_bench
 // --benchmark_repetitions=5 --benchmark_report_aggregates_only=true` gives medians.
 // Also the pieces of a cold Schur solve (8x8 Hamiltonian Schur form and reordering, a 4x4
 // Kronecker Lyapunov solve) for profiling.
