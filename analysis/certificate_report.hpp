@@ -20,13 +20,4 @@ ReportResult write_certificate_report(const std::string& dir);
 // The script write_certificate_report runs.
 std::string certificate_report_script();
 
-namespace detail {
-
-// The launcher both reports share (defined in report.cpp): runs SDRE_SYSTEM_PYTHON on script
-// with dir as its argument via posix_spawn, then checks that dir/html_name exists. Messages
-// that are not the script's own start with "<prefix>: ". Never throws.
-ReportResult launch_report_script(const std::string& script, const std::string& dir,
-                                  const std::string& html_name, const std::string& prefix) noexcept;
-
-}  // namespace detail
 }  // namespace sdre

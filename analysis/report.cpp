@@ -11,8 +11,6 @@
 #include <filesystem>
 #include <vector>
 
-#include "analysis/certificate_report.hpp"  // detail::launch_report_script, shared
-
 extern char** environ;
 
 namespace sdre {

@@ -26,4 +26,15 @@ std::string run_report_script();
 // text with & < > " ' replaced by character references, safe in HTML text and attribute values.
 std::string html_escape(const std::string& text);
 
+namespace detail {
+
+// The launcher every report shares (run, certificate, tuning) (defined in report.cpp): runs
+// SDRE_SYSTEM_PYTHON on script with dir as its argument via posix_spawn, then checks that
+// dir/html_name exists. Messages that are not the script's own start with "<prefix>: ". Never
+// throws.
+ReportResult launch_report_script(const std::string& script, const std::string& dir,
+                                  const std::string& html_name, const std::string& prefix) noexcept;
+
+}  // namespace detail
+
 }  // namespace sdre
