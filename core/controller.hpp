@@ -69,7 +69,7 @@ class LqrController final : public Controller {
 
 struct SdreControllerSettings {
   FailurePolicy on_failure = FailurePolicy::kHoldLastGain;  // see FailurePolicy
-  bool warm_start = true;     // pass the previous sample's X to the backend
+  bool warm_start = true;  // pass the previous sample's X to the backend
   // The backend's settings. The loop needs X and K only, so the closed-loop eigenvalues (a Schur
   // form per sample, about a fifth of a warm solve) are not computed unless asked for.
   RiccatiSettings riccati = [] {

@@ -173,6 +173,7 @@ SearchOutcome search_worst(const RegionMap& map, const std::vector<double>& grid
 }
 
 nlohmann::json named(const ExperimentConfig& config, const Eigen::VectorXd& x) {
+  if (x.size() == 0) return nullptr;  // no point found (e.g. no grid point could be solved)
   nlohmann::json out = nlohmann::json::array();
   for (const RegionAxis& axis : config.certificate.axes) out.push_back(x[axis.index] / axis.to_si);
   return out;

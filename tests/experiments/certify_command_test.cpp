@@ -1,0 +1,82 @@
+// `sdre certify`: the executable end to end.
+#include <catch2/catch.hpp>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "tests/support/temp_files.hpp"
+#include "tests/support/test_arms.hpp"
+
+namespace {
+std::string experiment(const sdre::test::TempDir& dir, const std::string& certificate) {
+  return dir.write(
+      "c.yaml",
+      "arm: " + sdre::test::source_path("data/arms/nakayama2015-printed.yaml") +
+          "\nscenario: {q_initial_deg: [-45, 0], duration: 0.05}\nplant: {model: bilinear}\n"
+          "controllers:\n  - {name: SDRE, kind: sdre, backend: schur, Q: 0.001, R: 10}\n"
+          "  - {name: LQR, kind: lqr, backend: schur, Q: 0.001, R: 10}\n" +
+          certificate);
+}
+}  // namespace
+
+TEST_CASE("sdre certify --state --json: Theorem 2.1 at one state", "[cli][certify]") {
+  const sdre::test::TempDir dir;
+  const auto at_speed =
+      sdre::test::run_sdre("certify " + experiment(dir, "") + " --state 0,-0.5,0,3 --json");
+  INFO(at_speed.output);
+  REQUIRE(at_speed.exit_code == 0);
+  const auto j = nlohmann::json::parse(at_speed.output);
+  for (const char* key :
+       {"X", "Xdot", "DeltaX", "lambda_max", "xDx", "ipopt_margin", "lmi_feasible"}) {
+    CHECK(j.contains(key));
+  }
+  // The Ipopt margin is −λ_max(ΔX), and ΔX < 0 fails at this speed.
+  CHECK(j["ipopt_margin"].get<double>() == Approx(-j["lambda_max"].get<double>()).epsilon(1e-6));
+  CHECK(j["lmi_feasible"] == false);
+  const auto at_rest =
+      sdre::test::run_sdre("certify " + experiment(dir, "") + " --state 0,-0.5,0,0 --json");
+  REQUIRE(at_rest.exit_code == 0);
+  const auto r = nlohmann::json::parse(at_rest.output);
+  CHECK(r["lambda_max"].get<double>() < 0.0);
+  CHECK(r["lmi_feasible"] == true);
+
+  const auto bad = sdre::test::run_sdre("certify " + experiment(dir, "") + " --state 0,1,x,0");
+  CHECK(bad.exit_code == 2);
+  CHECK_THAT(bad.output, Catch::Contains("--state: 'x' is not a number"));
+  const auto short_state = sdre::test::run_sdre("certify " + experiment(dir, "") + " --state 0,1");
+  CHECK(short_state.exit_code == 2);
+  CHECK_THAT(short_state.output, Catch::Contains("expected 4"));
+  const auto no_section =
+      sdre::test::run_sdre("certify " + experiment(dir, "") + " --out " + dir.path("o"));
+  CHECK(no_section.exit_code == 2);
+  CHECK_THAT(no_section.output, Catch::Contains("'certificate:' section"));
+}
+
+TEST_CASE("sdre certify --out writes certificate.json over the box", "[cli][certify]") {
+  const sdre::test::TempDir dir;
+  const std::string file =
+      experiment(dir,
+                 "certificate:\n  region: {dq_2_deg: [-90, 45], dqdot_2_deg_s: [-3000, 3000]}\n  "
+                 "grid: [7, 5]\n  multistart: 2\n");
+  const auto result = sdre::test::run_sdre("certify " + file + " --out " + dir.path("cert"));
+  INFO(result.output);
+  REQUIRE(result.exit_code == 0);
+  std::ifstream in(dir.path("cert") + "/certificate.json");
+  const auto j = nlohmann::json::parse(in);
+  const auto& region = j["region"];
+  CHECK(region["lambda_max"].size() == 7);
+  CHECK(region["lambda_max"][0].size() == 5);
+  CHECK(region["exact"] == true);
+  CHECK(region["worst_lambda_max"].get<double>() > 0.0);  // fails at speed
+  CHECK(region["worst_state_named"].size() == 2);
+  CHECK(region["certified_fraction"].get<double>() < 1.0);
+  CHECK(j["trajectories"].contains("SDRE"));
+  CHECK(j["trajectories"].contains("LQR"));
+  // On the bilinear plant the plant's V̇ is the model's xᵀΔXx.
+  const auto& sdre_run = j["trajectories"]["SDRE"];
+  for (std::size_t k = 0; k < sdre_run["t"].size(); k += 10) {
+    CHECK(sdre_run["Vdot"][k].get<double>() ==
+          Approx(sdre_run["xDx"][k].get<double>()).epsilon(1e-8).margin(1e-12));
+  }
+  CHECK_THAT(result.output, Catch::Contains("certificate.html"));
+}
