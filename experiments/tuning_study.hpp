@@ -28,8 +28,8 @@
 // TuningConstraint). The algorithms that support constraints (LN_COBYLA, GN_ISRES, AUGLAG) get
 // them as true NLopt inequality constraints; for the others the optimiser sees the penalty
 //   J + penalty_weight · Σ_i max(0, g_i).
-// A certificate measure (fraction of samples with xᵀΔXx < 0) is not offered: the code has no
-// ΔX computation yet.
+// A certificate measure (fraction of samples with xᵀΔXx < 0) is not offered yet: the study was
+// written before the certificate (analysis/certificate.hpp, RunOptions::certificate) landed.
 //
 // A failed evaluation — the controller cannot start, an SDRE solve fails at some sample (a
 // fallback gain was used), the integrator fails, or the run diverges (some |Δq_j| beyond
