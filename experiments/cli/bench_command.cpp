@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "experiments/cli/commands.hpp"
+#include "experiments/json_io.hpp"
 #include "sdre/version.hpp"
 #include "solvers/carex.hpp"
 #include "solvers/detail/slicot_sb02md.hpp"
@@ -39,11 +40,8 @@ double median(std::vector<double> v) {
 }
 
 Eigen::MatrixXd read_matrix(const nlohmann::json& j, const std::string& key) {
-  const nlohmann::json& rows = j.at(key);
-  Eigen::MatrixXd m(rows.size(), rows.at(0).size());
-  for (std::size_t i = 0; i < rows.size(); ++i)
-    for (std::size_t k = 0; k < rows[i].size(); ++k) m(i, k) = rows[i][k].get<double>();
-  return m;
+  if (!j.contains(key)) throw std::invalid_argument("benchmark problem: missing key '" + key + "'");
+  return matrix_from_json(j.at(key), "benchmark problem, key '" + key + "'");
 }
 
 struct Series {
@@ -149,16 +147,6 @@ struct BenchOptions {
   std::string data;
 };
 
-nlohmann::json matrix_json(const Eigen::MatrixXd& m) {
-  nlohmann::json rows = nlohmann::json::array();
-  for (Eigen::Index i = 0; i < m.rows(); ++i) {
-    nlohmann::json row = nlohmann::json::array();
-    for (Eigen::Index j = 0; j < m.cols(); ++j) row.push_back(m(i, j));
-    rows.push_back(row);
-  }
-  return rows;
-}
-
 // Forward errors ||X - X_exact||_F / ||X_exact||_F on the CAREX closed-form cases, with the
 // matrices (solvers/carex_table.py adds SciPy and prints the table).
 void run_carex(bool json) {
@@ -180,11 +168,11 @@ void run_carex(bool json) {
       row["errors"][name] = r.ok() ? (r.X - c.X).norm() / c.X.norm() : -1.0;
     }
     if (json) {
-      row["A"] = matrix_json(c.A);
-      row["B"] = matrix_json(c.B);
-      row["Q"] = matrix_json(c.Q);
-      row["R"] = matrix_json(c.R);
-      row["X"] = matrix_json(c.X);
+      row["A"] = matrix_to_json(c.A);
+      row["B"] = matrix_to_json(c.B);
+      row["Q"] = matrix_to_json(c.Q);
+      row["R"] = matrix_to_json(c.R);
+      row["X"] = matrix_to_json(c.X);
     }
     cases.push_back(row);
   }

@@ -13,6 +13,7 @@
 #include <string>
 
 #include "experiments/cli/commands.hpp"
+#include "experiments/json_io.hpp"
 #include "solvers/riccati_solver.hpp"
 
 namespace sdre::cli {
@@ -53,16 +54,6 @@ Eigen::MatrixXd read_matrix(const nlohmann::json& doc, const std::string& file,
   return m;
 }
 
-nlohmann::json to_json(const Eigen::MatrixXd& m) {
-  nlohmann::json rows = nlohmann::json::array();
-  for (Eigen::Index i = 0; i < m.rows(); ++i) {
-    nlohmann::json row = nlohmann::json::array();
-    for (Eigen::Index j = 0; j < m.cols(); ++j) row.push_back(m(i, j));
-    rows.push_back(row);
-  }
-  return rows;
-}
-
 struct CareOptions {
   std::string backend = "schur";
   std::string file;
@@ -93,8 +84,8 @@ void run_care(const CareOptions& options) {
   }
   if (options.json) {
     nlohmann::json out;
-    out["X"] = to_json(r.X);
-    out["K"] = to_json(r.K);
+    out["X"] = matrix_to_json(r.X);
+    out["K"] = matrix_to_json(r.K);
     out["residual"] = r.residual;
     out["iterations"] = r.iterations;
     out["status"] = to_string(r.status);
