@@ -149,6 +149,11 @@ struct BenchOptions {
 
 // Forward errors ||X - X_exact||_F / ||X_exact||_F on the CAREX closed-form cases, with the
 // matrices (solvers/carex_table.py adds SciPy and prints the table).
+// ipopt-lmi takes about a second per solve on the paper's problem: it is timed on a thinned
+// sweep (every 100th point, one pass), only at n <= 8 in the scaling series and the CAREX table,
+// and says so.
+bool slow_backend(const std::string& name) { return name == "ipopt-lmi"; }
+
 void run_carex(bool json) {
   nlohmann::json cases = nlohmann::json::array();
   for (const CarexCase& c : carex_closed_form_cases()) {
@@ -162,6 +167,7 @@ void run_carex(bool json) {
     const int info = slicot.solve(c.A, c.B, c.Q, c.R);
     row["errors"]["slicot-sb02md"] = info == 0 ? (slicot.x() - c.X).norm() / c.X.norm() : -1.0;
     for (const std::string& name : riccati_solver_names()) {
+      if (slow_backend(name) && n > 8) continue;  // minutes per solve at n = 64
       RiccatiSettings settings;  // as tests/solvers/carex_test.cpp: case 2.4 is near the axis
       settings.imaginary_axis_tolerance = 1e-9;
       const RiccatiResult r = make_riccati_solver(name, settings)->solve({c.A, c.B, c.Q, c.R});
@@ -184,10 +190,6 @@ void run_carex(bool json) {
   }
   for (const nlohmann::json& c : cases) std::cout << c.dump() << "\n";
 }
-
-// ipopt-lmi takes about a second per solve on the paper's problem: it is timed on a thinned
-// sweep (every 100th point, one pass) and only at n <= 8 in the scaling series, and says so.
-bool slow_backend(const std::string& name) { return name == "ipopt-lmi"; }
 
 Series thinned(const Series& s, std::size_t stride) {
   Series out;
