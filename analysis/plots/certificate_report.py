@@ -26,6 +26,7 @@ import os
 import re
 import sys
 
+from report_common import script_main
 from report_common import (CSS, EXIT_ENVIRONMENT, EXIT_INPUT, V_SPLIT_S, EnvironmentError_,
                            Figures, ReportError, controller_line, draw_lyapunov, esc, fmt_number,
                            fmt_value, key_value_table, window)
@@ -927,19 +928,7 @@ def make_report(cert_dir):
 
 
 def main(argv):
-    if len(argv) != 2 or argv[1] in ("-h", "--help"):
-        print(__doc__.strip().splitlines()[2], file=sys.stderr)
-        return EXIT_INPUT
-    try:
-        path = make_report(argv[1])
-    except ReportError as e:
-        print(f"certificate_report: {e}", file=sys.stderr)
-        return EXIT_INPUT
-    except EnvironmentError_ as e:
-        print(f"certificate_report: {e}", file=sys.stderr)
-        return EXIT_ENVIRONMENT
-    print(path)
-    return 0
+    return script_main(argv, make_report, "certificate_report", __doc__)
 
 
 if __name__ == "__main__":

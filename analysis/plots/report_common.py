@@ -11,6 +11,7 @@ import io
 import json
 import math
 import os
+import sys
 
 EXIT_INPUT = 2
 EXIT_ENVIRONMENT = 3
@@ -23,6 +24,24 @@ class ReportError(Exception):
 
 class EnvironmentError_(Exception):
     """numpy or matplotlib missing under this interpreter."""
+
+
+def script_main(argv, make_report, program, doc):
+    """The command line every report script has: `program DIR` prints the page it wrote; bad input
+    exits EXIT_INPUT and a missing library EXIT_ENVIRONMENT, each with one line on stderr."""
+    if len(argv) != 2 or argv[1] in ("-h", "--help"):
+        print(doc.strip().splitlines()[2], file=sys.stderr)
+        return EXIT_INPUT
+    try:
+        path = make_report(argv[1])
+    except ReportError as e:
+        print(f"{program}: {e}", file=sys.stderr)
+        return EXIT_INPUT
+    except EnvironmentError_ as e:
+        print(f"{program}: {e}", file=sys.stderr)
+        return EXIT_ENVIRONMENT
+    print(path)
+    return 0
 
 
 # One colour and one line style per controller, the same in every figure and in both reports,
