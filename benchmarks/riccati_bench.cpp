@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "core/controller.hpp"
 #include "solvers/detail/slicot_sb02md.hpp"
 #include "solvers/lyapunov.hpp"
 #include "solvers/real_schur.hpp"
@@ -72,9 +73,12 @@ void BM_Sb02md(benchmark::State& state) {
 }
 BENCHMARK(BM_Sb02md);
 
-void BM_Backend(benchmark::State& state, const char* name, bool warm) {
+// loop: the settings of the SDRE controller (sdre_loop_riccati_settings: no closed-loop
+// eigenvalues, no rcond estimate); otherwise RiccatiSettings defaults.
+void BM_Backend(benchmark::State& state, const char* name, bool warm, bool loop = false) {
   const Sweep& s = paper_sweep();
-  auto solver = sdre::make_riccati_solver(name);
+  auto solver = sdre::make_riccati_solver(
+      name, loop ? sdre::sdre_loop_riccati_settings() : sdre::RiccatiSettings{});
   sdre::RiccatiResult result;
   Eigen::MatrixXd previous;
   std::size_t k = 0;
@@ -93,6 +97,8 @@ BENCHMARK_CAPTURE(BM_Backend, schur_cold, "schur", false);
 BENCHMARK_CAPTURE(BM_Backend, schur_warm, "schur", true);
 BENCHMARK_CAPTURE(BM_Backend, newton_kleinman_cold, "newton-kleinman", false);
 BENCHMARK_CAPTURE(BM_Backend, newton_kleinman_warm, "newton-kleinman", true);
+BENCHMARK_CAPTURE(BM_Backend, schur_cold_loop, "schur", false, true);
+BENCHMARK_CAPTURE(BM_Backend, newton_kleinman_warm_loop, "newton-kleinman", true, true);
 
 // The scaled Hamiltonian of the middle of the sweep: its Schur form with U, then the reordering.
 void BM_HamiltonianSchur(benchmark::State& state) {

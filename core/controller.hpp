@@ -67,16 +67,21 @@ class LqrController final : public Controller {
   double residual_ = 0.0;
 };
 
+// The Riccati settings of the SDRE loop (also what benchmarks/riccati_bench.cpp times as "loop").
+inline RiccatiSettings sdre_loop_riccati_settings() {
+  RiccatiSettings s;
+  s.compute_closed_loop_eigenvalues = false;
+  s.estimate_rcond = false;
+  return s;
+}
+
 struct SdreControllerSettings {
   FailurePolicy on_failure = FailurePolicy::kHoldLastGain;  // see FailurePolicy
   bool warm_start = true;  // pass the previous sample's X to the backend
   // The backend's settings. The loop needs X and K only, so the closed-loop eigenvalues (a Schur
-  // form per sample, about a fifth of a warm solve) are not computed unless asked for.
-  RiccatiSettings riccati = [] {
-    RiccatiSettings s;
-    s.compute_closed_loop_eigenvalues = false;
-    return s;
-  }();
+  // form per sample) and the rcond estimate of Newton-Kleinman's last Lyapunov system (each about
+  // a fifth of a warm solve) are not computed unless asked for; the residual of every sample is.
+  RiccatiSettings riccati = sdre_loop_riccati_settings();
 };
 
 class SdreController final : public Controller {

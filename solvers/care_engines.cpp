@@ -211,11 +211,12 @@ void NewtonCare::resize(int n) {
   v_.resize(n, n);
   gn_.resize(n, n);
   best_.resize(n, n);
+  lyapunov_.resize(n);
 }
 
 NewtonOutcome NewtonCare::iterate(const PreparedCare& care, const RiccatiSettings& settings,
                                   Eigen::MatrixXd& x, int max_steps, double tolerance,
-                                  bool require_small_step) {
+                                  bool require_small_step, LyapunovSolver* first_step_lyapunov) {
   const int n = care.n;
   resize(n);
   if (lyapunov_.settings().kronecker_max_n != settings.kronecker_max_n ||
@@ -224,38 +225,50 @@ NewtonOutcome NewtonCare::iterate(const PreparedCare& care, const RiccatiSetting
     ls.kronecker_max_n = settings.kronecker_max_n;
     ls.estimate_rcond = false;  // estimated once, for the last step
     lyapunov_ = LyapunovSolver(ls);
+    lyapunov_.resize(n);
   }
   const Eigen::MatrixXd& g = *care.G;
   const Eigen::Ref<const Eigen::MatrixXd>& a = care.problem->A;
   const Eigen::Ref<const Eigen::MatrixXd>& q = care.problem->Q;
+  auto residual_of = [&](const Eigen::MatrixXd& xx) {
+    return care_residual(a, g, q, xx, r_, work_, care.norm_a, care.norm_g, care.norm_q);
+  };
+  LyapunovSolver* first = first_step_lyapunov;
+  LyapunovSolver* last = &lyapunov_;
   NewtonOutcome out;
   out.rcond = std::numeric_limits<double>::quiet_NaN();
-  out.residual = care_residual(a, g, q, x, r_, work_);
+  out.residual = residual_of(x);
   double last_step = std::numeric_limits<double>::infinity();
-  double predicted = std::numeric_limits<double>::infinity();
+  double chord_error = std::numeric_limits<double>::infinity();
   auto symmetrise = [n](Eigen::MatrixXd& m) {
     for (int j = 0; j < n; ++j)
       for (int i = 0; i < j; ++i) m(i, j) = m(j, i) = 0.5 * (m(i, j) + m(j, i));
   };
   auto done = [&](bool converged) {
     out.converged = converged;
-    if (out.iterations > 0) {
-      out.rcond = lyapunov_.rcond();
-      if (!(out.rcond >= lyapunov_.settings().min_rcond))
-        out.status = RiccatiStatus::kNoConvergence;
+    if (out.iterations > 0 && settings.estimate_rcond) {
+      out.rcond = last->rcond();
+      if (!(out.rcond >= last->settings().min_rcond)) out.status = RiccatiStatus::kNoConvergence;
     }
     return out;
   };
   for (;;) {
     if (out.residual <= tolerance &&
         (!require_small_step || last_step <= settings.step_acceptance ||
-         predicted <= settings.predicted_error_tolerance)) {
+         chord_error <= settings.predicted_error_tolerance)) {
       return done(true);
     }
     if (out.iterations >= max_steps) return done(false);
-    ac_ = a;
-    ac_.noalias() -= g * x;
-    const LyapunovStatus ls = lyapunov_.solve(ac_, r_, step_);
+    LyapunovStatus ls;
+    if (out.iterations == 0 && first != nullptr) {
+      last = first;
+      ls = first->resolve(r_, step_);
+    } else {
+      last = &lyapunov_;
+      ac_ = a;
+      ac_.noalias() -= g * x;
+      ls = lyapunov_.solve(ac_, r_, step_);
+    }
     if (ls != LyapunovStatus::kSuccess) {
       out.status = RiccatiStatus::kNoConvergence;
       return out;
@@ -271,34 +284,37 @@ NewtonOutcome NewtonCare::iterate(const PreparedCare& care, const RiccatiSetting
     symmetrise(x);
     ++out.iterations;
     const double x_size = x.cwiseAbs().colwise().sum().maxCoeff();
+    const double step_size = std::abs(t) * step_.cwiseAbs().colwise().sum().maxCoeff();
+    const double step_relative = x_size > 0.0 ? step_size / x_size : step_size;
     if (require_small_step) {
       // The next Newton step, predicted with this step's operator L(Y) = Ac^T Y + Y Ac:
       // R(X + tN) = (1 - t) R(X) - t^2 N G N, so N' ~ (1 - t) N + t^2 L^{-1}(N G N). It is the
-      // error of the new X to second order; adding it (a chord step) leaves O(||N|| ||N'||).
+      // error of the new X to second order. Adding it (a chord step: the operator is off by
+      // O(||tN||)) leaves O(||tN|| ||N'|| + ||N'||^2), estimated relative to ||X|| as chord_error.
       gn_ = -v_;
-      if (lyapunov_.resolve(gn_, work_) == LyapunovStatus::kSuccess) {
+      if (last->resolve(gn_, work_) == LyapunovStatus::kSuccess) {
         work_ *= t * t;
         work_ += (1.0 - t) * step_;
         const double size = work_.cwiseAbs().colwise().sum().maxCoeff();
-        predicted = x_size > 0.0 ? size / x_size : size;
-        if (predicted <= settings.predicted_error_tolerance) {
+        const double predicted = x_size > 0.0 ? size / x_size : size;
+        chord_error = predicted * std::max(step_relative, predicted);
+        if (chord_error <= settings.predicted_error_tolerance) {
           x += work_;
           symmetrise(x);
         }
       }
     }
     const double previous = out.residual;
-    out.residual = care_residual(a, g, q, x, r_, work_);
-    const double step_size = std::abs(t) * step_.cwiseAbs().colwise().sum().maxCoeff();
+    out.residual = residual_of(x);
     if (!(out.residual < previous)) {
       // No progress (rounding level): keep the better iterate.
       if (!(out.residual <= previous)) {
         x = best_;
-        out.residual = care_residual(a, g, q, x, r_, work_);
+        out.residual = residual_of(x);
       }
       return done(out.residual <= tolerance);
     }
-    last_step = x_size > 0.0 ? step_size / x_size : step_size;
+    last_step = step_relative;
     if (step_size <= settings.step_tolerance * x_size) return done(true);
   }
 }

@@ -44,6 +44,8 @@ struct NewtonOutcome {
 
 // Newton steps on X, in step form: (A - G X)^T N + N (A - G X) + R(X) = 0, X <- X + t N with t
 // minimising ||R(X + t N)||_F on [0, 2], where R(X + tN) = (1 - t) R(X) - t^2 N G N.
+// first_step_lyapunov, if given, is already factorised for A - G X of the X passed in (the warm
+// start's Hurwitz test did it) and makes the first step a triangular solve.
 // Stops when the normalised residual <= tolerance (with require_small_step: and the last relative
 // step <= settings.step_acceptance, at least one step taken), the step is at rounding level, the
 // residual stops decreasing (keeping the best X), or after max_steps steps.
@@ -51,7 +53,8 @@ class NewtonCare {
  public:
   NewtonOutcome iterate(const PreparedCare& care, const RiccatiSettings& settings,
                         Eigen::MatrixXd& x, int max_steps, double tolerance,
-                        bool require_small_step = false);
+                        bool require_small_step = false,
+                        LyapunovSolver* first_step_lyapunov = nullptr);
 
  private:
   void resize(int n);

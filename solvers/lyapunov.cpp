@@ -6,8 +6,36 @@
 #include <string>
 
 #include "solvers/detail/lapack.hpp"
+#include "solvers/detail/static_size.hpp"
 
 namespace sdre {
+namespace {
+
+// Position of the symmetric unknown or equation (k, l) in the Kronecker system.
+constexpr int sym_index(int k, int l) { return k <= l ? l * (l + 1) / 2 + k : k * (k + 1) / 2 + l; }
+
+// The symmetric Kronecker form of Ac^T Y + Y Ac = -W. Unknown (k, l), k <= l, stored at index
+// l (l + 1) / 2 + k; equation (i, j), i <= j, likewise:
+// sum_k Ac(k, i) Y(k, j) + sum_k Y(i, k) Ac(k, j) = -W(i, j).
+template <int kN>
+void assemble_kronecker(const Eigen::Ref<const Eigen::MatrixXd>& ac,
+                        const Eigen::Ref<const Eigen::MatrixXd>& w, Eigen::MatrixXd& m,
+                        Eigen::MatrixXd& rhs, int runtime_n) {
+  const int n = kN > 0 ? kN : runtime_n;
+  m.setZero();
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i <= j; ++i) {
+      const int row = sym_index(i, j);
+      for (int k = 0; k < n; ++k) {
+        m(row, sym_index(k, j)) += ac(k, i);
+        m(row, sym_index(i, k)) += ac(k, j);
+      }
+      rhs(row, 0) = -w(i, j);
+    }
+  }
+}
+
+}  // namespace
 
 void LyapunovSolver::resize(int n) {
   if (n == n_) return;
@@ -99,13 +127,12 @@ LyapunovStatus LyapunovSolver::resolve(const Eigen::Ref<const Eigen::MatrixXd>& 
                                        Eigen::MatrixXd& y) {
   if (!last_kronecker_) return solve_factorized(w, y);
   const int n = n_;
-  auto index = [](int k, int l) { return k <= l ? l * (l + 1) / 2 + k : k * (k + 1) / 2 + l; };
   for (int j = 0; j < n; ++j)
-    for (int i = 0; i <= j; ++i) rhs_(index(i, j), 0) = -w(i, j);
+    for (int i = 0; i <= j; ++i) rhs_(sym_index(i, j), 0) = -w(i, j);
   lu_.solve(rhs_);
   y.resize(n, n);
   for (int j = 0; j < n; ++j)
-    for (int i = 0; i <= j; ++i) y(i, j) = y(j, i) = rhs_(index(i, j), 0);
+    for (int i = 0; i <= j; ++i) y(i, j) = y(j, i) = rhs_(sym_index(i, j), 0);
   return y.allFinite() ? LyapunovStatus::kSuccess : LyapunovStatus::kSingular;
 }
 
@@ -114,21 +141,8 @@ LyapunovStatus LyapunovSolver::solve_kronecker(const Eigen::Ref<const Eigen::Mat
                                                Eigen::MatrixXd& y) {
   const int n = static_cast<int>(ac.rows());
   resize(n);
-  // Unknown (k, l), k <= l, stored at index l (l + 1) / 2 + k; equation (i, j), i <= j, likewise:
-  // sum_k Ac(k, i) Y(k, j) + sum_k Y(i, k) Ac(k, j) = -W(i, j).
-  auto index = [](int k, int l) { return k <= l ? l * (l + 1) / 2 + k : k * (k + 1) / 2 + l; };
-  Eigen::MatrixXd& m = lu_.lu();
-  m.setZero();
-  for (int j = 0; j < n; ++j) {
-    for (int i = 0; i <= j; ++i) {
-      const int row = index(i, j);
-      for (int k = 0; k < n; ++k) {
-        m(row, index(k, j)) += ac(k, i);
-        m(row, index(i, k)) += ac(k, j);
-      }
-      rhs_(row, 0) = -w(i, j);
-    }
-  }
+  detail::with_static_size<2, 3, 4>(
+      n, [&](auto size) { assemble_kronecker<size()>(ac, w, lu_.lu(), rhs_, n); });
   const bool ok = lu_.factorize_in_place();
   rcond_pending_ = false;
   if (settings_.estimate_rcond || !ok) {
@@ -140,7 +154,7 @@ LyapunovStatus LyapunovSolver::solve_kronecker(const Eigen::Ref<const Eigen::Mat
   lu_.solve(rhs_);
   y.resize(n, n);
   for (int j = 0; j < n; ++j)
-    for (int i = 0; i <= j; ++i) y(i, j) = y(j, i) = rhs_(index(i, j), 0);
+    for (int i = 0; i <= j; ++i) y(i, j) = y(j, i) = rhs_(sym_index(i, j), 0);
   if (!y.allFinite()) return LyapunovStatus::kSingular;
   return LyapunovStatus::kSuccess;
 }

@@ -65,11 +65,12 @@ class LyapunovSolver {
   const RealSchur& schur() const { return schur_; }
   double rcond();
   const LyapunovSettings& settings() const { return settings_; }
+  // Sizes the workspaces for n (every solve does it on first use of a size).
+  void resize(int n);
 
  private:
   LyapunovStatus solve_kronecker(const Eigen::Ref<const Eigen::MatrixXd>& ac,
                                  const Eigen::Ref<const Eigen::MatrixXd>& w, Eigen::MatrixXd& y);
-  void resize(int n);
   LyapunovSettings settings_;
   int n_ = -1;
   double rcond_ = 0.0;

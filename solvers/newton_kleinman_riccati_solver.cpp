@@ -26,7 +26,8 @@ class NewtonKleinmanRiccatiSolver final : public RiccatiSolver {
     }
     const detail::NewtonOutcome out =
         newton_.iterate(care, s, result.X, s.max_iterations, s.residual_tolerance,
-                        /*require_small_step=*/result.warm_started);
+                        /*require_small_step=*/result.warm_started,
+                        result.warm_started ? care.warm_start_lyapunov : nullptr);
     result.iterations = out.iterations;
     if (out.iterations > 0) result.rcond = out.rcond;
     if (out.status != RiccatiStatus::kSuccess) {
@@ -40,7 +41,7 @@ class NewtonKleinmanRiccatiSolver final : public RiccatiSolver {
                       " Newton steps (normalised residual " + std::to_string(out.residual) + ")";
       return;
     }
-    finish(care, result);
+    finish(care, result, nullptr, nullptr, out.residual);
   }
   detail::SchurCare schur_;
   detail::NewtonCare newton_;

@@ -6,6 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "solvers/detail/static_size.hpp"
 #include "solvers/riccati_backends.hpp"
 
 namespace sdre {
@@ -27,8 +28,77 @@ double asymmetry1(const Eigen::Ref<const Eigen::MatrixXd>& m) {
   return best;
 }
 
+// In place M <- L^{-1} M and M <- L^{-T} M for the lower triangle L of l (a Cholesky factor).
+// Plain loops: at the m = 6 of an SDRE loop Eigen's blocked triangular solve costs more in
+// dispatch than in arithmetic.
+void lower_solve(const Eigen::MatrixXd& l, Eigen::MatrixXd& m) {
+  const Eigen::Index k = l.rows();
+  for (Eigen::Index c = 0; c < m.cols(); ++c) {
+    double* v = m.col(c).data();
+    for (Eigen::Index j = 0; j < k; ++j) {
+      v[j] /= l(j, j);
+      const double vj = v[j];
+      for (Eigen::Index i = j + 1; i < k; ++i) v[i] -= l(i, j) * vj;
+    }
+  }
+}
+
+void lower_transposed_solve(const Eigen::MatrixXd& l, Eigen::MatrixXd& m) {
+  const Eigen::Index k = l.rows();
+  for (Eigen::Index c = 0; c < m.cols(); ++c) {
+    double* v = m.col(c).data();
+    for (Eigen::Index j = k - 1; j >= 0; --j) {
+      double s = v[j];
+      for (Eigen::Index i = j + 1; i < k; ++i) s -= l(i, j) * v[i];
+      v[j] = s / l(j, j);
+    }
+  }
+}
+
 std::string shape(const Eigen::Ref<const Eigen::MatrixXd>& m) {
   return std::to_string(m.rows()) + "x" + std::to_string(m.cols());
+}
+
+// R(X) = A^T X + X A - X G X + Q for symmetric X (A^T X = (X A)^T), with ||R(X)||_1 and ||X||_1.
+template <int kN>
+void care_residual_kernel(const Eigen::Ref<const Eigen::MatrixXd>& a,
+                          const Eigen::Ref<const Eigen::MatrixXd>& g,
+                          const Eigen::Ref<const Eigen::MatrixXd>& q,
+                          const Eigen::Ref<const Eigen::MatrixXd>& x, Eigen::MatrixXd& residual,
+                          Eigen::MatrixXd& work, int runtime_n, double& norm_residual,
+                          double& norm_x) {
+  const int n = kN > 0 ? kN : runtime_n;
+  for (int j = 0; j < n; ++j) {  // work = X A
+    for (int i = 0; i < n; ++i) work(i, j) = 0.0;
+    for (int k = 0; k < n; ++k) {
+      const double akj = a(k, j);
+      for (int i = 0; i < n; ++i) work(i, j) += x(i, k) * akj;
+    }
+  }
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) residual(i, j) = work(i, j) + work(j, i) + q(i, j);
+  for (int j = 0; j < n; ++j) {  // work = G X
+    for (int i = 0; i < n; ++i) work(i, j) = 0.0;
+    for (int k = 0; k < n; ++k) {
+      const double xkj = x(k, j);
+      for (int i = 0; i < n; ++i) work(i, j) += g(i, k) * xkj;
+    }
+  }
+  norm_residual = norm_x = 0.0;
+  for (int j = 0; j < n; ++j) {  // residual -= X (G X), each entry of X G X summed first
+    double column_r = 0.0, column_x = 0.0;
+    for (int i = 0; i < n; ++i) {
+      double xgx = 0.0;
+      for (int k = 0; k < n; ++k) xgx += x(i, k) * work(k, j);
+      residual(i, j) -= xgx;
+    }
+    for (int i = 0; i < n; ++i) {
+      column_r += std::abs(residual(i, j));
+      column_x += std::abs(x(i, j));
+    }
+    norm_residual = std::max(norm_residual, column_r);
+    norm_x = std::max(norm_x, column_x);
+  }
 }
 
 struct RegistryEntry {
@@ -73,17 +143,22 @@ double care_residual(const Eigen::Ref<const Eigen::MatrixXd>& a,
                      const Eigen::Ref<const Eigen::MatrixXd>& q,
                      const Eigen::Ref<const Eigen::MatrixXd>& x, Eigen::MatrixXd& residual,
                      Eigen::MatrixXd& work) {
-  const Eigen::Index n = a.rows();
+  return care_residual(a, g, q, x, residual, work, norm1(a), norm1(g), norm1(q));
+}
+
+double care_residual(const Eigen::Ref<const Eigen::MatrixXd>& a,
+                     const Eigen::Ref<const Eigen::MatrixXd>& g,
+                     const Eigen::Ref<const Eigen::MatrixXd>& q,
+                     const Eigen::Ref<const Eigen::MatrixXd>& x, Eigen::MatrixXd& residual,
+                     Eigen::MatrixXd& work, double norm_a, double norm_g, double norm_q) {
+  const int n = static_cast<int>(a.rows());
   residual.resize(n, n);
   work.resize(n, n);
-  // R(X) = A^T X + X A - X G X + Q, with A^T X = (X A)^T for symmetric X.
-  work.noalias() = x * a;
-  residual = work + work.transpose() + q;
-  work.noalias() = g * x;
-  residual.noalias() -= x * work;
-  const double nx = norm1(x);
-  const double denominator = norm1(q) + 2.0 * norm1(a) * nx + nx * nx * norm1(g);
-  const double numerator = norm1(residual);
+  double numerator = 0.0, nx = 0.0;
+  detail::with_static_size<2, 4, 6>(n, [&](auto size) {
+    care_residual_kernel<size()>(a, g, q, x, residual, work, n, numerator, nx);
+  });
+  const double denominator = norm_q + 2.0 * norm_a * nx + nx * nx * norm_g;
   if (denominator == 0.0) return numerator == 0.0 ? 0.0 : std::numeric_limits<double>::infinity();
   return numerator / denominator;
 }
@@ -134,6 +209,8 @@ void RiccatiSolver::solve(const RiccatiProblem& problem, const Eigen::MatrixXd* 
     care.r_llt = &r_llt_;
     care.norm_g = norm1(g_);
     care.warm_start = (warm_start != nullptr && result.warm_started) ? &warm_ : nullptr;
+    care.warm_start_lyapunov =
+        (care.warm_start != nullptr && warm_lyapunov_ready_) ? &warm_lyapunov_ : nullptr;
     result.warm_started = false;
     do_solve(care, result);
     if (result.status != RiccatiStatus::kSuccess) {
@@ -219,15 +296,16 @@ bool RiccatiSolver::validate(const RiccatiProblem& p, const Eigen::MatrixXd* war
   }
   // G = B R^{-1} B^T = (L^{-1} B^T)^T (L^{-1} B^T).
   rinv_bt_ = p.B.transpose();
-  r_llt_.matrixL().solveInPlace(rinv_bt_);
+  lower_solve(r_llt_.matrixLLT(), rinv_bt_);
   g_.resize(n, n);
   g_.noalias() = rinv_bt_.transpose() * rinv_bt_;
   // A warm start X0 with A - G X0 Hurwitz is a stabilising feedback: it certifies stabilisability.
+  warm_lyapunov_ready_ = false;
   if (warm_start != nullptr) {
     warm_ = 0.5 * (*warm_start + warm_start->transpose());
     ac_ = p.A;
     ac_.noalias() -= g_ * warm_;
-    if (closed_loop_schur_.compute(ac_, false) && closed_loop_schur_.spectral_abscissa() < 0.0) {
+    if (closed_loop_hurwitz()) {
       result.warm_started = true;
       return true;
     }
@@ -253,6 +331,39 @@ bool RiccatiSolver::validate(const RiccatiProblem& p, const Eigen::MatrixXd* war
   return true;
 }
 
+bool RiccatiSolver::closed_loop_hurwitz() {
+  const Eigen::Index n = ac_.rows();
+  if (n <= settings_.kronecker_max_n) {
+    // Lyapunov's theorem with the inertia theorem: if Ac^T P + P Ac = -(I - E) with ||E|| < 1,
+    // then P is regular and P > 0 iff Ac is Hurwitz. The computed P is accepted when its
+    // residual, plus a bound on the rounding of computing it, is at most 1/2, and then
+    // |lambda(P)| >= 1 / (4 ||Ac||) whichever its sign, which Cholesky resolves while
+    // ||Ac|| ||P|| stays far below 1/eps. Otherwise the test is inconclusive: eigenvalues decide.
+    if (warm_lyapunov_.settings().kronecker_max_n != settings_.kronecker_max_n ||
+        warm_lyapunov_.settings().estimate_rcond) {
+      LyapunovSettings ls;
+      ls.kronecker_max_n = settings_.kronecker_max_n;
+      ls.estimate_rcond = false;
+      warm_lyapunov_ = LyapunovSolver(ls);
+    }
+    if (identity_.rows() != n) identity_ = Eigen::MatrixXd::Identity(n, n);
+    if (warm_lyapunov_.solve(ac_, identity_, p_) == LyapunovStatus::kSuccess) {
+      work_.resize(n, n);
+      residual_.resize(n, n);
+      work_.noalias() = p_ * ac_;
+      residual_ = work_ + work_.transpose() + identity_;
+      const double size = norm1(ac_) * norm1(p_);
+      constexpr double kEps = std::numeric_limits<double>::epsilon();
+      if (size <= 1e12 && norm1(residual_) + 4.0 * double(n) * kEps * size <= 0.5) {
+        warm_lyapunov_ready_ = true;
+        p_llt_.compute(p_);
+        return p_llt_.info() == Eigen::Success;
+      }
+    }
+  }
+  return closed_loop_schur_.compute(ac_, false) && closed_loop_schur_.spectral_abscissa() < 0.0;
+}
+
 void RiccatiSolver::remember_a(const Eigen::Ref<const Eigen::MatrixXd>& a, bool hurwitz) {
   if (!settings_.cache_validation) return;
   a_seen_ = a;
@@ -261,11 +372,16 @@ void RiccatiSolver::remember_a(const Eigen::Ref<const Eigen::MatrixXd>& a, bool 
 }
 
 void RiccatiSolver::finish(const PreparedCare& care, RiccatiResult& result,
-                           const double* known_real, const double* known_imag) {
+                           const double* known_real, const double* known_imag,
+                           double known_residual) {
   const RiccatiProblem& p = *care.problem;
-  result.residual = care_residual(p.A, g_, p.Q, result.X, residual_, work_);
-  result.K.noalias() = p.B.transpose() * result.X;
-  r_llt_.solveInPlace(result.K);
+  result.residual = std::isnan(known_residual)
+                        ? care_residual(p.A, g_, p.Q, result.X, residual_, work_, care.norm_a,
+                                        care.norm_g, care.norm_q)
+                        : known_residual;
+  // K = R^{-1} B^T X = L^{-T} (L^{-1} B^T) X.
+  result.K.noalias() = rinv_bt_ * result.X;
+  lower_transposed_solve(r_llt_.matrixLLT(), result.K);
   if (!(result.residual <= settings_.max_accepted_residual)) {
     std::ostringstream msg;
     msg << "normalised residual " << result.residual << " exceeds "

@@ -14,11 +14,13 @@
 // solve(problem, warm_start, result) allocates nothing.
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
+#include <limits>
 #include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "solvers/lyapunov.hpp"
 #include "solvers/real_schur.hpp"
 #include "solvers/stabilisability.hpp"
 
@@ -53,11 +55,12 @@ struct RiccatiSettings {
   // quadratic convergence then leaves an error of about (step)^2 times a problem constant.
   double step_acceptance = 1e-7;
   // Newton-Kleinman from a warm start: also converged when the residual is below
-  // residual_tolerance and the predicted next step (the next Newton step computed with the last
-  // step's Lyapunov operator, one extra triangular solve) is at most this relative to ||X||_1.
-  // Newton's error after a step is that next step to second order, so this bounds the relative
-  // forward error itself, conditioning included; the predicted step is then added (a chord step).
-  double predicted_error_tolerance = 1e-12;
+  // residual_tolerance and the estimated relative error after a chord step is at most this. The
+  // next Newton step N' is predicted with the last step's Lyapunov operator (one extra triangular
+  // solve); it is the error of the new X to second order. Adding it leaves
+  // O(||tN|| ||N'|| + ||N'||^2), the estimate; N' is added when the estimate passes. From the
+  // previous sample of the paper's sweep this converges in 2 steps to 5e-14 of the Schur solution.
+  double predicted_error_tolerance = 1e-13;
   // Newton-Kleinman: iteration limit (a warm start from the previous sample needs 1-3).
   int max_iterations = 50;
   // Schur: refine by up to this many Newton steps when the residual exceeds refinement_threshold.
@@ -96,6 +99,12 @@ struct RiccatiSettings {
   // block of the Hamiltonian's Schur form when it did no refinement step (they are the same
   // eigenvalues, as SLICOT SB02MD reports them); otherwise one eigenvalue computation of an n x n.
   bool compute_closed_loop_eigenvalues = true;
+  // Newton-Kleinman: estimate the rcond of the last Kronecker system (Hager's estimator, about
+  // ten triangular solves, a fifth of a warm solve at n = 4) and fail below
+  // LyapunovSettings::min_rcond. With false, result.rcond is NaN; the iteration still stops on an
+  // exactly singular system, and from a stabilising start every step's closed loop is Hurwitz
+  // (Kleinman), so its Lyapunov operator is regular. The Schur backend always estimates rcond(U11).
+  bool estimate_rcond = true;
 };
 
 // Inputs by reference: a problem is a view of the caller's matrices, never a copy.
@@ -127,6 +136,12 @@ double care_residual(const Eigen::Ref<const Eigen::MatrixXd>& a,
                      const Eigen::Ref<const Eigen::MatrixXd>& q,
                      const Eigen::Ref<const Eigen::MatrixXd>& x, Eigen::MatrixXd& residual,
                      Eigen::MatrixXd& work);
+// The same with ||A||_1, ||G||_1 and ||Q||_1 already known (a backend's hot path).
+double care_residual(const Eigen::Ref<const Eigen::MatrixXd>& a,
+                     const Eigen::Ref<const Eigen::MatrixXd>& g,
+                     const Eigen::Ref<const Eigen::MatrixXd>& q,
+                     const Eigen::Ref<const Eigen::MatrixXd>& x, Eigen::MatrixXd& residual,
+                     Eigen::MatrixXd& work, double norm_a, double norm_g, double norm_q);
 
 // What solve() hands to a backend: the validated problem and what it derived from it.
 struct PreparedCare {
@@ -135,6 +150,9 @@ struct PreparedCare {
   const Eigen::MatrixXd* G = nullptr;  // B R^{-1} B^T
   double norm_a = 0, norm_q = 0, norm_g = 0;
   const Eigen::MatrixXd* warm_start = nullptr;  // symmetrised, with A - G X0 Hurwitz; else null
+  // With a warm start at n <= kronecker_max_n: the Lyapunov operator of A - G X0, already
+  // factorised by the Hurwitz test (the first Newton step needs the same one); else null.
+  LyapunovSolver* warm_start_lyapunov = nullptr;
   const Eigen::LLT<Eigen::MatrixXd>* r_llt = nullptr;  // Cholesky factor of R
 };
 
@@ -159,9 +177,12 @@ class RiccatiSolver {
   // Helpers for backends: the residual of X into result.residual, K, closed-loop eigenvalues.
   // If the backend already knows the closed-loop eigenvalues (Schur: the stable eigenvalues of
   // the Hamiltonian), it passes them (real and imaginary parts, n each) to spare a computation.
+  // known_residual: the normalised residual of result.X if the backend computed it already with
+  // care_residual (NaN: compute it here).
   void finish(const PreparedCare& care, RiccatiResult& result,
               const double* known_eigenvalues_real = nullptr,
-              const double* known_eigenvalues_imag = nullptr);
+              const double* known_eigenvalues_imag = nullptr,
+              double known_residual = std::numeric_limits<double>::quiet_NaN());
   RealSchur& eigen_workspace() { return closed_loop_schur_; }
 
  private:
@@ -171,10 +192,16 @@ class RiccatiSolver {
                 RiccatiResult& result);
   void fail(RiccatiResult& result, RiccatiStatus status, std::string detail) const;
   void remember_a(const Eigen::Ref<const Eigen::MatrixXd>& a, bool hurwitz);
+  // Is ac_ Hurwitz? Lyapunov's test for n <= kronecker_max_n (leaves warm_lyapunov_ factorised),
+  // else the eigenvalues. False also when the Lyapunov test is inconclusive and so are they.
+  bool closed_loop_hurwitz();
 
   RiccatiSettings settings_;
   // Workspace of solve() (sized on the first call for an (n, m)).
-  Eigen::MatrixXd g_, rinv_bt_, warm_, ac_, work_, residual_;
+  Eigen::MatrixXd g_, rinv_bt_, warm_, ac_, work_, residual_, identity_, p_;
+  Eigen::LLT<Eigen::MatrixXd> p_llt_;
+  LyapunovSolver warm_lyapunov_;
+  bool warm_lyapunov_ready_ = false;
   Eigen::LLT<Eigen::MatrixXd> r_llt_;
   Eigen::LDLT<Eigen::MatrixXd> q_ldlt_;
   // Cache of the last validated inputs (settings.cache_validation).

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "core/controller.hpp"
 #include "experiments/cli/commands.hpp"
 #include "experiments/json_io.hpp"
 #include "sdre/version.hpp"
@@ -49,9 +50,10 @@ struct Series {
 };
 
 // Times `sweeps` passes over the problems (after one warm-up pass). Returns per-solve medians.
+// loop: the SDRE controller's settings (sdre_loop_riccati_settings), else RiccatiSettings{}.
 nlohmann::json time_backend(const std::string& name, const Series& s, bool warm, int sweeps,
-                            double* median_us_out) {
-  auto solver = make_riccati_solver(name);
+                            double* median_us_out, bool loop = false) {
+  auto solver = make_riccati_solver(name, loop ? sdre_loop_riccati_settings() : RiccatiSettings{});
   RiccatiResult result;
   Eigen::MatrixXd previous;
   std::vector<double> times;
@@ -75,9 +77,13 @@ nlohmann::json time_backend(const std::string& name, const Series& s, bool warm,
   }
   const double med = median(times);
   if (median_us_out) *median_us_out = med;
-  return {{"backend", name},        {"mode", warm ? "warm" : "cold"},
-          {"median_us", med},       {"iterations_median", median(iterations)},
-          {"solves", times.size()}, {"failures", failures}};
+  return {{"backend", name},
+          {"mode", warm ? "warm" : "cold"},
+          {"settings", loop ? "loop" : "defaults"},
+          {"median_us", med},
+          {"iterations_median", median(iterations)},
+          {"solves", times.size()},
+          {"failures", failures}};
 }
 
 nlohmann::json time_sb02md(const Series& s, int sweeps, double* median_us_out) {
@@ -215,12 +221,15 @@ void run_bench(const BenchOptions& o) {
   for (const std::string& name : riccati_solver_names()) {
     const bool slow = slow_backend(name);
     const Series series = slow ? thinned(sweep, 100) : sweep;
-    for (bool warm : {false, true}) {
-      double us = 0.0;
-      nlohmann::json c = time_backend(name, series, warm, slow ? 1 : o.repetitions, &us);
-      c["ratio_to_sb02md"] = us / slicot_us;
-      c["sweep_points"] = series.problems.size();
-      cases.push_back(c);
+    for (bool loop : {false, true}) {
+      if (loop && slow) continue;
+      for (bool warm : {false, true}) {
+        double us = 0.0;
+        nlohmann::json c = time_backend(name, series, warm, slow ? 1 : o.repetitions, &us, loop);
+        c["ratio_to_sb02md"] = us / slicot_us;
+        c["sweep_points"] = series.problems.size();
+        cases.push_back(c);
+      }
     }
   }
   nlohmann::json scaling = nlohmann::json::array();
@@ -249,7 +258,9 @@ void run_bench(const BenchOptions& o) {
   out["problem"] = o.data;
   out["samples"] = o.samples;
   out["repetitions"] = o.repetitions;
-  out["settings"] = "RiccatiSettings defaults";
+  out["settings"] =
+      "per case: 'defaults' = RiccatiSettings{} (closed-loop eigenvalues and rcond estimated), "
+      "'loop' = the SDRE controller's (sdre_loop_riccati_settings: neither)";
   out["version"] = kVersion;
   out["git"] = kGitRevision;
   out["cases"] = cases;
@@ -262,6 +273,7 @@ void run_bench(const BenchOptions& o) {
             << " repetitions (median per solve)\n";
   for (const nlohmann::json& c : cases) {
     std::cout << "  " << c["backend"].get<std::string>() << " " << c["mode"].get<std::string>()
+              << (c.contains("settings") ? " (" + c["settings"].get<std::string>() + ")" : "")
               << ": " << c["median_us"].get<double>() << " us, iterations "
               << c["iterations_median"].get<double>() << "\n";
   }

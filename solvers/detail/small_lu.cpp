@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
+
+#include "solvers/detail/static_size.hpp"
 
 namespace sdre::detail {
 
@@ -20,16 +23,18 @@ bool SmallLu::factorize(const Eigen::Ref<const Eigen::MatrixXd>& a) {
   return factorize_in_place();
 }
 
-bool SmallLu::factorize_in_place() {
-  const int n = n_;
-  double* a = lu_.data();
-  norm1_ = 0.0;
-  for (int j = 0; j < n; ++j) {
-    double c = 0.0;
-    for (int i = 0; i < n; ++i) c += std::abs(a[i + j * n]);
-    norm1_ = std::max(norm1_, c);
-  }
-  singular_ = false;
+namespace {
+
+// The Kronecker systems of Lyapunov equations with n = 2, 3, 4 states and the U11 of n = 4.
+template <class F>
+void with_lu_size(int n, F&& f) {
+  with_static_size<3, 4, 6, 10>(n, std::forward<F>(f));
+}
+
+template <int kN>
+bool factorize_kernel(double* a, int* piv, int runtime_n) {
+  const int n = kN > 0 ? kN : runtime_n;
+  bool singular = false;
   for (int k = 0; k < n; ++k) {
     int p = k;
     double best = std::abs(a[k + k * n]);
@@ -40,42 +45,61 @@ bool SmallLu::factorize_in_place() {
         p = i;
       }
     }
-    piv_[k] = p;
+    piv[k] = p;
     if (p != k)
       for (int j = 0; j < n; ++j) std::swap(a[k + j * n], a[p + j * n]);
     const double pivot = a[k + k * n];
     if (pivot == 0.0) {
-      singular_ = true;
+      singular = true;
       continue;
     }
     const double inv = 1.0 / pivot;
     for (int i = k + 1; i < n; ++i) a[i + k * n] *= inv;
     for (int j = k + 1; j < n; ++j) {
       const double akj = a[k + j * n];
-      if (akj == 0.0) continue;
       for (int i = k + 1; i < n; ++i) a[i + j * n] -= a[i + k * n] * akj;
     }
   }
+  return !singular;
+}
+
+template <int kN>
+void solve_kernel(const double* a, const int* piv, double* x, int runtime_n) {
+  const int n = kN > 0 ? kN : runtime_n;
+  for (int k = 0; k < n; ++k)
+    if (piv[k] != k) std::swap(x[k], x[piv[k]]);
+  for (int j = 0; j < n; ++j) {
+    const double xj = x[j];
+    for (int i = j + 1; i < n; ++i) x[i] -= a[i + j * n] * xj;
+  }
+  for (int j = n - 1; j >= 0; --j) {
+    x[j] /= a[j + j * n];
+    const double xj = x[j];
+    for (int i = 0; i < j; ++i) x[i] -= a[i + j * n] * xj;
+  }
+}
+
+}  // namespace
+
+bool SmallLu::factorize_in_place() {
+  const int n = n_;
+  double* a = lu_.data();
+  norm1_ = 0.0;
+  for (int j = 0; j < n; ++j) {
+    double c = 0.0;
+    for (int i = 0; i < n; ++i) c += std::abs(a[i + j * n]);
+    norm1_ = std::max(norm1_, c);
+  }
+  with_lu_size(n, [&](auto size) { singular_ = !factorize_kernel<size()>(a, piv_.data(), n); });
   return !singular_;
 }
 
 void SmallLu::solve(Eigen::Ref<Eigen::MatrixXd> b) const {
   const int n = n_;
-  const double* a = lu_.data();
-  for (Eigen::Index c = 0; c < b.cols(); ++c) {
-    double* x = b.col(c).data();
-    for (int k = 0; k < n; ++k)
-      if (piv_[k] != k) std::swap(x[k], x[piv_[k]]);
-    for (int j = 0; j < n; ++j) {
-      const double xj = x[j];
-      for (int i = j + 1; i < n; ++i) x[i] -= a[i + j * n] * xj;
-    }
-    for (int j = n - 1; j >= 0; --j) {
-      x[j] /= a[j + j * n];
-      const double xj = x[j];
-      for (int i = 0; i < j; ++i) x[i] -= a[i + j * n] * xj;
-    }
-  }
+  with_lu_size(n, [&](auto size) {
+    for (Eigen::Index c = 0; c < b.cols(); ++c)
+      solve_kernel<size()>(lu_.data(), piv_.data(), b.col(c).data(), n);
+  });
 }
 
 void SmallLu::solve_transposed(Eigen::Ref<Eigen::MatrixXd> b) const {
