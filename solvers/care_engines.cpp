@@ -18,6 +18,31 @@ double norm1(const Eigen::Ref<const Eigen::MatrixXd>& m) {
 
 }  // namespace
 
+bool symplectic_balancing(const Eigen::Ref<const Eigen::MatrixXd>& a,
+                          const Eigen::Ref<const Eigen::MatrixXd>& g,
+                          const Eigen::Ref<const Eigen::MatrixXd>& q, Eigen::MatrixXd& m,
+                          Eigen::VectorXd& sca, Eigen::VectorXd& d) {
+  // SciPy solve_continuous_are, after Benner: balance |H| without its diagonal, then impose the
+  // structure diag(D1, D1^{-1}) with D1 = 2^round((log2 d2 - log2 d1)/2).
+  const int n = static_cast<int>(a.rows()), n2 = 2 * n;
+  m.resize(n2, n2);
+  sca.resize(n2);
+  d.setOnes(n);
+  m.topLeftCorner(n, n) = a.cwiseAbs();
+  m.topRightCorner(n, n) = g.cwiseAbs();
+  m.bottomLeftCorner(n, n) = q.cwiseAbs();
+  m.bottomRightCorner(n, n) = a.transpose().cwiseAbs();
+  m.diagonal().setZero();
+  int ilo = 0, ihi = 0, info = 0;
+  dgebal_("S", &n2, m.data(), &n2, &ilo, &ihi, sca.data(), &info, 1);
+  if (info != 0) return false;
+  for (int i = 0; i < n; ++i) {
+    const double e = std::round(0.5 * (std::log2(sca(n + i)) - std::log2(sca(i))));
+    d(i) = std::exp2(e);
+  }
+  return true;
+}
+
 void SchurCare::resize(int n) {
   if (n == n_) return;
   n_ = n;
@@ -48,30 +73,14 @@ RiccatiStatus SchurCare::solve(const PreparedCare& care, const RiccatiSettings& 
     g_ *= s;
     q_ /= s;
   }
-  // Symplectic balancing (SciPy solve_continuous_are, after Benner): balance |H| without its
-  // diagonal, then impose the structure diag(D1, D1^{-1}) with D1 = 2^round((log2 d2 - log2 d1)/2).
-  // With x = D1^{-1} z: A~ = D1 A D1^{-1}, G~ = D1 G D1, Q~ = D1^{-1} Q D1^{-1}, X = D1 X~ D1.
+  // Symplectic balancing: A~ = D1 A D1^{-1}, G~ = D1 G D1, Q~ = D1^{-1} Q D1^{-1}, X = D1 X~ D1.
   d_.setOnes();
-  if (settings.balancing) {
-    const int n2 = 2 * n;
-    m_.topLeftCorner(n, n) = a_.cwiseAbs();
-    m_.topRightCorner(n, n) = g_.cwiseAbs();
-    m_.bottomLeftCorner(n, n) = q_.cwiseAbs();
-    m_.bottomRightCorner(n, n) = a_.transpose().cwiseAbs();
-    m_.diagonal().setZero();
-    int ilo = 0, ihi = 0, info = 0;
-    dgebal_("S", &n2, m_.data(), &n2, &ilo, &ihi, sca_.data(), &info, 1);
-    if (info == 0) {
+  if (settings.balancing && symplectic_balancing(a_, g_, q_, m_, sca_, d_)) {
+    for (int j = 0; j < n; ++j) {
       for (int i = 0; i < n; ++i) {
-        const double e = std::round(0.5 * (std::log2(sca_(n + i)) - std::log2(sca_(i))));
-        d_(i) = std::exp2(e);
-      }
-      for (int j = 0; j < n; ++j) {
-        for (int i = 0; i < n; ++i) {
-          a_(i, j) *= d_(i) / d_(j);
-          g_(i, j) *= d_(i) * d_(j);
-          q_(i, j) /= d_(i) * d_(j);
-        }
+        a_(i, j) *= d_(i) / d_(j);
+        g_(i, j) *= d_(i) * d_(j);
+        q_(i, j) /= d_(i) * d_(j);
       }
     }
   }

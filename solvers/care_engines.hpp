@@ -13,6 +13,15 @@
 
 namespace sdre::detail {
 
+// Symplectic diagonal balancing of H = [A, -G; -Q, -A^T] by powers of 2 (SciPy's balanced=True,
+// after Benner): d such that, with D1 = diag(d), the similarity diag(D1, D1^{-1}) balances |H|,
+// i.e. A~ = D1 A D1^{-1}, G~ = D1 G D1, Q~ = D1^{-1} Q D1^{-1} and X = D1 X~ D1. Returns false
+// (d = 1) if LAPACK's dgebal fails. m (2n x 2n) and sca (2n) are workspace, resized as needed.
+bool symplectic_balancing(const Eigen::Ref<const Eigen::MatrixXd>& a,
+                          const Eigen::Ref<const Eigen::MatrixXd>& g,
+                          const Eigen::Ref<const Eigen::MatrixXd>& q, Eigen::MatrixXd& m,
+                          Eigen::VectorXd& sca, Eigen::VectorXd& d);
+
 // Laub's method: ordered real Schur form of the (scaled, balanced) Hamiltonian
 //     H = [A, -G; -Q, -A^T],
 // X = U21 U11^{-1} from a solve with an rcond check, symmetrised, scaling undone.

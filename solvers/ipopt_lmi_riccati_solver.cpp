@@ -49,6 +49,7 @@
 #include <sstream>
 #include <vector>
 
+#include "solvers/care_engines.hpp"
 #include "solvers/ipopt_nlp.hpp"
 #include "solvers/lmi_factor.hpp"
 #include "solvers/riccati_backends.hpp"
@@ -193,10 +194,31 @@ class IpoptLmiRiccatiSolver final : public RiccatiSolver {
  private:
   void do_solve(const PreparedCare& care, RiccatiResult& result) override {
     const RiccatiProblem& p = *care.problem;
-    const double nq = care.norm_q, ng = care.norm_g;
+    const int n = care.n;
+    // Balancing: a diagonal state similarity by powers of 2 (exact in floating point), as the
+    // Schur backend's, computed on |H| with Q and G at equal norms. The LMI is invariant under it.
+    Eigen::VectorXd d = Eigen::VectorXd::Ones(n);
+    if (settings().balancing && care.norm_q > 0.0 && care.norm_g > 0.0) {
+      const double s = std::exp2(std::round(0.5 * std::log2(care.norm_q / care.norm_g)));
+      Eigen::MatrixXd m;
+      Eigen::VectorXd sca;
+      if (!detail::symplectic_balancing(p.A, s * *care.G, p.Q / s, m, sca, d)) d.setOnes();
+    }
+    Eigen::MatrixXd ab = p.A, gb = *care.G, qb = p.Q;
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        ab(i, j) *= d(i) / d(j);
+        gb(i, j) *= d(i) * d(j);
+        qb(i, j) /= d(i) * d(j);
+      }
+    const double nq = qb.cwiseAbs().colwise().sum().maxCoeff();
+    const double ng = gb.cwiseAbs().colwise().sum().maxCoeff();
+    const double na = ab.cwiseAbs().colwise().sum().maxCoeff();
     const double alpha = (nq > 0.0 && ng > 0.0) ? std::sqrt(nq / ng) : 1.0;
-    const double c = std::max({care.norm_a, std::sqrt(nq * ng), 1e-300});
-    const Eigen::MatrixXd a = p.A / c, g = (alpha / c) * *care.G, q = p.Q / (alpha * c);
+    const double c = std::max({na, std::sqrt(nq * ng), 1e-300});
+    const Eigen::MatrixXd a = ab / c, g = (alpha / c) * gb, q = qb / (alpha * c);
+    // X = D1 (alpha Xs) D1.
+    const Eigen::VectorXd dinv = d.cwiseInverse();
     result.warm_started = care.warm_start != nullptr;
     IpoptOptions o;
     // On the normalised problem; Newton's quadratic convergence leaves X far more accurate than
@@ -212,8 +234,10 @@ class IpoptLmiRiccatiSolver final : public RiccatiSolver {
     if (care.warm_start == nullptr)
       for (double sigma = 1.5; sigma > 0.01; sigma *= 0.5) shifts.push_back(sigma);
     shifts.push_back(0.0);
-    Eigen::MatrixXd xs = care.warm_start != nullptr ? Eigen::MatrixXd(*care.warm_start / alpha)
-                                                    : Eigen::MatrixXd::Zero(care.n, care.n);
+    Eigen::MatrixXd xs =
+        care.warm_start != nullptr
+            ? Eigen::MatrixXd(dinv.asDiagonal() * *care.warm_start * dinv.asDiagonal() / alpha)
+            : Eigen::MatrixXd::Zero(n, n);
     const detail::Vech vech(care.n);
     result.iterations = 0;
     for (double sigma : shifts) {
@@ -232,7 +256,7 @@ class IpoptLmiRiccatiSolver final : public RiccatiSolver {
       }
       xs = vech.symmetric(out.x.head(vech.size));
     }
-    result.X = alpha * xs;
+    result.X = d.asDiagonal() * (alpha * xs) * d.asDiagonal();
     finish(care, result);
   }
 };

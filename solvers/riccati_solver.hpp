@@ -65,7 +65,9 @@ struct RiccatiSettings {
   double refinement_threshold = 1e-14;
   // Schur: scale Q and G to equal norms (SLICOT SB02MD's SCAL = 'G' in its sqrt form).
   bool norm_scaling = true;
-  // Schur: symplectic diagonal balancing of the Hamiltonian by powers of 2 (SciPy's balanced=True).
+  // Schur and ipopt-lmi: symplectic diagonal balancing of the Hamiltonian by powers of 2 (SciPy's
+  // balanced=True), a state similarity x = D1^{-1} z; ipopt-lmi solves the LMI of the balanced
+  // problem (without it, it fails on the paper's SDRE: ||A|| 3e4, X's blocks 1e4 apart).
   bool balancing = true;
   // Hamiltonian eigenvalues with |Re| <= this * ||H||_1 count as on the axis. A pair on the axis
   // is a 2x2 Jordan block whose computed real parts are O(sqrt(eps)) = 1.5e-8: the default sits
