@@ -26,8 +26,17 @@
 // anti-stabilising one, which minimises trace X); Ipopt's inertia correction steers away from
 // maxima of its objective, and finish() rejects a non-stabilising X (kNoConvergence).
 //
-// Scaling (SB02MD's norm scaling): X = alpha Xs with alpha = sqrt(||Q||/||G||), and the CARE is
-// divided by c = max(||A||, sqrt(||Q|| ||G||)), so the NLP has coefficients of order one.
+// Scaling, in two steps, both exact in exact arithmetic (the LMI is invariant under them):
+// 1. Balancing (settings().balancing, on by default): the Schur backend's symplectic balancing of
+//    the Hamiltonian by powers of 2, a diagonal state similarity x = D^{-1} z with A~ = D A D^{-1},
+//    G~ = D G D, Q~ = D^{-1} Q D^{-1}, X = D X~ D. It matters on the paper's SDRE: x = [dq; dq'],
+//    A = [[0, I], [-K, -D]] with ||K|| ~ 3e4, and X has a position block of ~0.3 and a velocity
+//    block of ~1e-4. Norm scaling alone left an NLP with entries of X from 1e-4 to 1e5 and Ipopt
+//    failed on every cold start and on 2/3 of the warm ones; balanced (D = 128 on the positions,
+//    1 on the velocities) all converge (numbers in README_ipopt.md).
+// 2. Norm scaling (SB02MD's) of the balanced problem: X~ = alpha Xs with alpha =
+//    sqrt(||Q~|| / ||G~||), and the CARE divided by c = max(||A~||, sqrt(||Q~|| ||G~||)), so the
+//    NLP has coefficients of order one.
 //
 // Cold start: Ipopt from X = 0 can wander off (measured: 2 of 10 random n = 5, 6, m = 1
 // problems diverged), because X = 0 need not be stabilising. A continuation in a shift fixes it:

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
@@ -77,6 +78,28 @@ double csdp_margin(const MatrixXd& D, const std::string& stem) {
   return y;
 }
 
+// The paper's SDRE as printed (data/benchmarks/nakayama2015-printed-sdre.json): B(dq2) = E + F2
+// dq2.
+struct PaperSdre {
+  MatrixXd A, E, F2, Q, R;
+};
+
+MatrixXd matrix_from_json(const nlohmann::json& rows) {
+  MatrixXd m(rows.size(), rows.at(0).size());
+  for (std::size_t i = 0; i < rows.size(); ++i)
+    for (std::size_t j = 0; j < rows[i].size(); ++j) m(i, j) = rows[i][j].get<double>();
+  return m;
+}
+
+PaperSdre load_paper() {
+  std::ifstream in(std::string(SDRE_SOURCE_DIR) +
+                   "/data/benchmarks/nakayama2015-printed-sdre.json");
+  REQUIRE(in.good());
+  const nlohmann::json j = nlohmann::json::parse(in);
+  return {matrix_from_json(j["A"]), matrix_from_json(j["E"]), matrix_from_json(j["F2"]),
+          matrix_from_json(j["Q"]), matrix_from_json(j["R"])};
+}
+
 }  // namespace
 
 // Known limitation: from a cold start Ipopt does not converge on every random problem (with the
@@ -132,6 +155,53 @@ TEST_CASE("ipopt-lmi warm-started matches the Schur backend on random well-condi
     }
   }
   CHECK(worst <= 1e-7);
+}
+
+// The paper's stiff SDRE (||A|| 3e4, Q = 1e-3 I, R = 10 I; X has a position block of 0.3 and a
+// velocity block of 1e-4): 16 samples of the dq2 sweep -90..45 deg, ends included, in order.
+// ipopt-lmi cold at the first sample and at the last, warm from its own previous X in between;
+// Newton-Kleinman warm from its own previous X. Before the balancing of the backend, ipopt-lmi
+// converged on none of these cold and on a third of them warm.
+TEST_CASE("the three Riccati backends agree over the paper's dq2 sweep (ipopt-lmi cold and warm)",
+          "[ipopt]") {
+  const PaperSdre p = load_paper();
+  auto schur = sdre::make_riccati_solver("schur");
+  auto newton = sdre::make_riccati_solver("newton-kleinman");
+  auto lmi = sdre::make_riccati_solver("ipopt-lmi");
+  const int samples = 16;
+  MatrixXd previous_lmi, previous_newton;
+  double worst_lmi = 0.0, worst_newton = 0.0;
+  for (int s = 0; s < samples; ++s) {
+    const int k = static_cast<int>(std::lround(1999.0 * s / (samples - 1)));
+    const double dq2 = (-90.0 + 135.0 * k / 1999.0) * M_PI / 180.0;
+    const MatrixXd B = p.E + p.F2 * dq2;
+    const sdre::RiccatiProblem problem{p.A, B, p.Q, p.R};
+    const sdre::RiccatiResult rs = schur->solve(problem);
+    REQUIRE(rs.ok());
+    const bool cold = s == 0 || s == samples - 1;
+    const sdre::RiccatiResult rl = cold ? lmi->solve(problem) : lmi->solve(problem, previous_lmi);
+    const sdre::RiccatiResult rn =
+        s == 0 ? newton->solve(problem) : newton->solve(problem, previous_newton);
+    INFO("sample " << k << " (dq2 " << dq2 * 180.0 / M_PI << " deg), ipopt-lmi "
+                   << (cold ? "cold" : "warm") << ": " << sdre::to_string(rl.status) << " "
+                   << rl.detail);
+    REQUIRE(rl.ok());
+    REQUIRE(rn.ok());
+    CHECK(rl.warm_started == !cold);
+    CHECK(rl.iterations > 0);
+    CHECK(rl.closed_loop_eigenvalues.real().maxCoeff() < 0.0);
+    const double e = (rl.X - rs.X).norm() / rs.X.norm();
+    INFO("ipopt-lmi vs schur " << e);
+    CHECK(e <= 1e-7);
+    worst_lmi = std::max(worst_lmi, e);
+    worst_newton = std::max(worst_newton, (rn.X - rs.X).norm() / rs.X.norm());
+    previous_lmi = rl.X;
+    previous_newton = rn.X;
+  }
+  INFO("worst relative difference to schur: ipopt-lmi " << worst_lmi << ", newton-kleinman "
+                                                        << worst_newton);
+  CHECK(worst_lmi <= 1e-7);
+  CHECK(worst_newton <= 1e-10);
 }
 
 TEST_CASE("ipopt-lmi solves the double integrator to its closed form") {
