@@ -46,7 +46,13 @@
 // Start of a stage: Xs0 = the warm start / alpha (or 0), L0 = chol(Ric_s(Xs0) + shift I), the shift
 // the least that makes lambda_min >= 1e-2 ||Ric_s(Xs0)||: a feasible start when Ric_s(Xs0) is that
 // definite already (X = 0 with Q > 0), and always a nonsingular L0, so the objective, not a
-// plain Newton iteration on Ric(X) = 0, drives the first steps.
+// plain Newton iteration on Ric(X) = 0, drives the first steps. The multipliers start at the W of
+// the KKT conditions in X at Xs0 (Ac0 W + W Ac0^T = I, Ac0 = A_s - G_s Xs0), when Xs0 is
+// stabilising (W < 0); otherwise at Ipopt's least-squares estimate. Without it Ipopt's first
+// estimate, a compromise between the conditions in X and in L at L0 != 0, need not be negative
+// definite, the Hessian needs inertia correction and the first steps wander (measured: 2.3x the
+// Ipopt iterations on the paper's sweep, and the cold random n = 6, m = 1 problem did not
+// converge at all).
 //
 // No polishing: result.X is Ipopt's X, and result.residual its honest CARE residual. Ipopt's
 // iteration count goes to result.iterations; a failure of Ipopt is kNoConvergence with Ipopt's
@@ -61,6 +67,7 @@
 #include "solvers/care_engines.hpp"
 #include "solvers/ipopt_nlp.hpp"
 #include "solvers/lmi_factor.hpp"
+#include "solvers/lyapunov.hpp"
 #include "solvers/riccati_backends.hpp"
 
 namespace sdre {
@@ -79,6 +86,26 @@ class RiccatiLmiNlp final : public SmoothNlp {
     s0.diagonal().array() += std::max(0.0, 1e-2 * size - lmin);
     const Eigen::MatrixXd l0 = s0.llt().matrixL();
     v_.pack(l0, x0_.tail(v_.size));
+    // Multipliers: the W that makes the Lagrangian stationary in X at X0, Ac W + W Ac^T = I with
+    // Ac = A - G X0, if X0 is stabilising (then W < 0, the Hessian in L, -2 W (x) I, is positive
+    // definite, and the first step is a good one); otherwise Ipopt's own least-squares estimate.
+    LyapunovSolver lyapunov;
+    Eigen::MatrixXd w;
+    const Eigen::MatrixXd act = (a - g * x0).transpose();
+    if (lyapunov.solve(act, -Eigen::MatrixXd::Identity(v_.n, v_.n), w) ==
+            LyapunovStatus::kSuccess &&
+        w.allFinite() &&
+        Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(w).eigenvalues().maxCoeff() < 0.0) {
+      lambda0_.resize(v_.size);
+      for (int r = 0; r < v_.size; ++r)
+        lambda0_(r) = (v_.row[r] == v_.col[r] ? 1.0 : 2.0) * w(v_.row[r], v_.col[r]);
+    }
+  }
+
+  bool starting_multipliers(Eigen::Ref<Eigen::VectorXd> lambda) override {
+    if (lambda0_.size() == 0) return false;
+    lambda = lambda0_;
+    return true;
   }
 
   const detail::Vech& vech() const { return v_; }
@@ -192,7 +219,7 @@ class RiccatiLmiNlp final : public SmoothNlp {
   detail::Vech v_;
   detail::FactorTerm factor_;
   Eigen::MatrixXd a_, g_, q_;
-  Eigen::VectorXd x0_;
+  Eigen::VectorXd x0_, lambda0_;
 };
 
 class IpoptLmiRiccatiSolver final : public RiccatiSolver {

@@ -57,12 +57,25 @@ class Adapter final : public Ipopt::TNLP {
     });
   }
 
-  bool get_starting_point(Index n, bool init_x, Number* x, bool init_z, Number*, Number*, Index,
-                          bool init_lambda, Number*) override {
-    if (init_z || init_lambda) return false;  // only a primal start is provided
+  // Asked for multipliers only with warm_start_init_point, i.e. when has_multipliers().
+  bool get_starting_point(Index n, bool init_x, Number* x, bool init_z, Number* z_l, Number* z_u,
+                          Index m, bool init_lambda, Number* lambda) override {
+    if ((init_z || init_lambda) && !has_multipliers_) return false;
     return guarded([&] {
       if (init_x) nlp_.starting_point(Eigen::Map<Eigen::VectorXd>(x, n));
+      if (init_z)
+        for (Index i = 0; i < n; ++i) z_l[i] = z_u[i] = 0.0;
+      if (init_lambda) Eigen::Map<Eigen::VectorXd>(lambda, m) = lambda0_;
     });
+  }
+
+  // Asks the NLP for its starting multipliers once, before the solve.
+  bool has_multipliers() {
+    lambda0_.setZero(m_);
+    bool given = false;
+    const bool ok = guarded([&] { given = nlp_.starting_multipliers(lambda0_); });
+    has_multipliers_ = ok && given;  // a throw is recorded and fails the solve
+    return has_multipliers_;
   }
 
   bool eval_f(Index n, const Number* x, bool, Number& value) override {
@@ -145,6 +158,8 @@ class Adapter final : public Ipopt::TNLP {
   SmoothNlp& nlp_;
   IpoptOutcome& out_;
   int n_ = 0, m_ = 0;
+  bool has_multipliers_ = false;
+  Eigen::VectorXd lambda0_;
   std::vector<int> jac_rows_, jac_cols_, hess_rows_, hess_cols_;
 };
 
@@ -228,6 +243,7 @@ IpoptOutcome solve_with_ipopt(SmoothNlp& nlp, const IpoptOptions& o) {
     opts.SetNumericValue("dual_inf_tol", o.dual_inf_tol);
     opts.SetIntegerValue("max_iter", o.max_iterations);
     if (!nlp.has_hessian()) opts.SetStringValue("hessian_approximation", "limited-memory");
+    if (adapter->has_multipliers()) opts.SetStringValue("warm_start_init_point", "yes");
     bool options_ok = true;
     for (const auto& [k, v] : o.string_options) options_ok &= opts.SetStringValue(k, v);
     for (const auto& [k, v] : o.numeric_options) options_ok &= opts.SetNumericValue(k, v);

@@ -43,6 +43,10 @@ class SmoothNlp {
   virtual void jacobian_values(const Eigen::Ref<const Eigen::VectorXd>& x,
                                Eigen::Ref<Eigen::VectorXd> values) = 0;
   virtual bool has_hessian() const { return false; }
+  // Optionally, a start for the constraint multipliers lambda (num_constraints() of them): if this
+  // returns true, Ipopt starts from (x0, lambda0) with warm_start_init_point (bound multipliers 0:
+  // the NLP must then have no finite bounds). The default: none, Ipopt estimates lambda itself.
+  virtual bool starting_multipliers(Eigen::Ref<Eigen::VectorXd> /*lambda*/) { return false; }
   virtual void hessian_structure(std::vector<int>& /*rows*/, std::vector<int>& /*cols*/) const {}
   virtual void hessian_values(const Eigen::Ref<const Eigen::VectorXd>& /*x*/, double /*sigma*/,
                               const Eigen::Ref<const Eigen::VectorXd>& /*lambda*/,

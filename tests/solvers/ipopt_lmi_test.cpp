@@ -102,14 +102,14 @@ PaperSdre load_paper() {
 
 }  // namespace
 
-// Known limitation: from a cold start Ipopt does not converge on every random problem (with the
-// shift continuation of the backend, 9 of these 10 agree with Schur to 1e-12; n = 6, m = 1 ends
-// at Ipopt's iteration limit). What must hold on every problem is the contract: a solve that says
-// it succeeded is right, and one that did not says so in words — never a silently wrong X.
-TEST_CASE("ipopt-lmi from a cold start: a success is right, a failure says so", "[ipopt]") {
+// From a cold start (the shift continuation) every one of these converges. Until the backend
+// started Ipopt's multipliers at the KKT W of the start X, n = 6, m = 1 ended at Ipopt's iteration
+// limit (and this test only asserted 9 of 10, plus the contract for the failure).
+TEST_CASE("ipopt-lmi from a cold start matches the Schur backend on random well-conditioned CAREs",
+          "[ipopt]") {
   auto schur = sdre::make_riccati_solver("schur");
   auto lmi = sdre::make_riccati_solver("ipopt-lmi");
-  int converged = 0;
+  double worst = 0.0;
   for (int n = 2; n <= 6; ++n) {
     for (int m : {1, (n + 1) / 2}) {
       const Care c = random_care(n, m, 100u * n + m);
@@ -117,20 +117,14 @@ TEST_CASE("ipopt-lmi from a cold start: a success is right, a failure says so", 
       REQUIRE(rs.ok());
       const sdre::RiccatiResult cold = lmi->solve({c.A, c.B, c.Q, c.R});
       INFO("n " << n << " m " << m << ": " << sdre::to_string(cold.status) << " " << cold.detail);
-      if (!cold.ok()) {
-        CHECK(cold.status == sdre::RiccatiStatus::kNoConvergence);
-        CHECK_FALSE(cold.detail.empty());
-        CHECK_FALSE(cold.X.allFinite());
-        continue;
-      }
-      ++converged;
+      REQUIRE(cold.ok());
       CHECK_FALSE(cold.warm_started);
       CHECK(cold.iterations > 0);
       CHECK(cold.closed_loop_eigenvalues.real().maxCoeff() < 0.0);
-      CHECK((cold.X - rs.X).norm() <= 1e-7 * rs.X.norm());
+      worst = std::max(worst, (cold.X - rs.X).norm() / rs.X.norm());
     }
   }
-  CHECK(converged >= 9);  // measured: 9 of 10; fewer is a regression
+  CHECK(worst <= 1e-7);
 }
 
 TEST_CASE("ipopt-lmi warm-started matches the Schur backend on random well-conditioned CAREs") {
