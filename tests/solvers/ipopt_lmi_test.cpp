@@ -155,7 +155,7 @@ TEST_CASE("ipopt-lmi warm-started matches the Schur backend on random well-condi
 // velocity block of 1e-4): 16 samples of the dq2 sweep -90..45 deg, ends included, in order.
 // ipopt-lmi cold at the first sample and at the last, warm from its own previous X in between;
 // Newton-Kleinman warm from its own previous X. Before the balancing of the backend, ipopt-lmi
-// converged on none of these cold and on a third of them warm.
+// failed every cold solve of the paper's problem and 26 of 40 warm ones (README_ipopt.md).
 TEST_CASE("the three Riccati backends agree over the paper's dq2 sweep (ipopt-lmi cold and warm)",
           "[ipopt]") {
   const PaperSdre p = load_paper();
