@@ -26,8 +26,17 @@
 // anti-stabilising one, which minimises trace X); Ipopt's inertia correction steers away from
 // maxima of its objective, and finish() rejects a non-stabilising X (kNoConvergence).
 //
-// Scaling (SB02MD's norm scaling): X = alpha Xs with alpha = sqrt(||Q||/||G||), and the CARE is
-// divided by c = max(||A||, sqrt(||Q|| ||G||)), so the NLP has coefficients of order one.
+// Scaling, in two steps, both exact in exact arithmetic (the LMI is invariant under them):
+// 1. Balancing (settings().balancing, on by default): the Schur backend's symplectic balancing of
+//    the Hamiltonian by powers of 2, a diagonal state similarity x = D^{-1} z with A~ = D A D^{-1},
+//    G~ = D G D, Q~ = D^{-1} Q D^{-1}, X = D X~ D. It matters on the paper's SDRE: x = [dq; dq'],
+//    A = [[0, I], [-K, -D]] with ||K|| ~ 3e4, and X has a position block of ~0.3 and a velocity
+//    block of ~1e-4. Norm scaling alone left an NLP with entries of X from 1e-4 to 1e5 and Ipopt
+//    failed on every cold start and on 2/3 of the warm ones; balanced (D = 128 on the positions,
+//    1 on the velocities) all converge (numbers in README_ipopt.md).
+// 2. Norm scaling (SB02MD's) of the balanced problem: X~ = alpha Xs with alpha =
+//    sqrt(||Q~|| / ||G~||), and the CARE divided by c = max(||A~||, sqrt(||Q~|| ||G~||)), so the
+//    NLP has coefficients of order one.
 //
 // Cold start: Ipopt from X = 0 can wander off (measured: 2 of 10 random n = 5, 6, m = 1
 // problems diverged), because X = 0 need not be stabilising. A continuation in a shift fixes it:
@@ -37,7 +46,13 @@
 // Start of a stage: Xs0 = the warm start / alpha (or 0), L0 = chol(Ric_s(Xs0) + shift I), the shift
 // the least that makes lambda_min >= 1e-2 ||Ric_s(Xs0)||: a feasible start when Ric_s(Xs0) is that
 // definite already (X = 0 with Q > 0), and always a nonsingular L0, so the objective, not a
-// plain Newton iteration on Ric(X) = 0, drives the first steps.
+// plain Newton iteration on Ric(X) = 0, drives the first steps. The multipliers start at the W of
+// the KKT conditions in X at Xs0 (Ac0 W + W Ac0^T = I, Ac0 = A_s - G_s Xs0), when Xs0 is
+// stabilising (W < 0); otherwise at Ipopt's least-squares estimate. Without it Ipopt's first
+// estimate, a compromise between the conditions in X and in L at L0 != 0, need not be negative
+// definite, the Hessian needs inertia correction and the first steps wander (measured: 2.3x the
+// Ipopt iterations on the paper's sweep, and the cold random n = 6, m = 1 problem did not
+// converge at all).
 //
 // No polishing: result.X is Ipopt's X, and result.residual its honest CARE residual. Ipopt's
 // iteration count goes to result.iterations; a failure of Ipopt is kNoConvergence with Ipopt's
@@ -49,8 +64,10 @@
 #include <sstream>
 #include <vector>
 
+#include "solvers/care_engines.hpp"
 #include "solvers/ipopt_nlp.hpp"
 #include "solvers/lmi_factor.hpp"
+#include "solvers/lyapunov.hpp"
 #include "solvers/riccati_backends.hpp"
 
 namespace sdre {
@@ -69,6 +86,26 @@ class RiccatiLmiNlp final : public SmoothNlp {
     s0.diagonal().array() += std::max(0.0, 1e-2 * size - lmin);
     const Eigen::MatrixXd l0 = s0.llt().matrixL();
     v_.pack(l0, x0_.tail(v_.size));
+    // Multipliers: the W that makes the Lagrangian stationary in X at X0, Ac W + W Ac^T = I with
+    // Ac = A - G X0, if X0 is stabilising (then W < 0, the Hessian in L, -2 W (x) I, is positive
+    // definite, and the first step is a good one); otherwise Ipopt's own least-squares estimate.
+    LyapunovSolver lyapunov;
+    Eigen::MatrixXd w;
+    const Eigen::MatrixXd act = (a - g * x0).transpose();
+    if (lyapunov.solve(act, -Eigen::MatrixXd::Identity(v_.n, v_.n), w) ==
+            LyapunovStatus::kSuccess &&
+        w.allFinite() &&
+        Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(w).eigenvalues().maxCoeff() < 0.0) {
+      lambda0_.resize(v_.size);
+      for (int r = 0; r < v_.size; ++r)
+        lambda0_(r) = (v_.row[r] == v_.col[r] ? 1.0 : 2.0) * w(v_.row[r], v_.col[r]);
+    }
+  }
+
+  bool starting_multipliers(Eigen::Ref<Eigen::VectorXd> lambda) override {
+    if (lambda0_.size() == 0) return false;
+    lambda = lambda0_;
+    return true;
   }
 
   const detail::Vech& vech() const { return v_; }
@@ -182,7 +219,7 @@ class RiccatiLmiNlp final : public SmoothNlp {
   detail::Vech v_;
   detail::FactorTerm factor_;
   Eigen::MatrixXd a_, g_, q_;
-  Eigen::VectorXd x0_;
+  Eigen::VectorXd x0_, lambda0_;
 };
 
 class IpoptLmiRiccatiSolver final : public RiccatiSolver {
@@ -193,10 +230,31 @@ class IpoptLmiRiccatiSolver final : public RiccatiSolver {
  private:
   void do_solve(const PreparedCare& care, RiccatiResult& result) override {
     const RiccatiProblem& p = *care.problem;
-    const double nq = care.norm_q, ng = care.norm_g;
+    const int n = care.n;
+    // Balancing: a diagonal state similarity by powers of 2 (exact in floating point), as the
+    // Schur backend's, computed on |H| with Q and G at equal norms. The LMI is invariant under it.
+    Eigen::VectorXd d = Eigen::VectorXd::Ones(n);
+    if (settings().balancing && care.norm_q > 0.0 && care.norm_g > 0.0) {
+      const double s = std::exp2(std::round(0.5 * std::log2(care.norm_q / care.norm_g)));
+      Eigen::MatrixXd m;
+      Eigen::VectorXd sca;
+      if (!detail::symplectic_balancing(p.A, s * *care.G, p.Q / s, m, sca, d)) d.setOnes();
+    }
+    Eigen::MatrixXd ab = p.A, gb = *care.G, qb = p.Q;
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        ab(i, j) *= d(i) / d(j);
+        gb(i, j) *= d(i) * d(j);
+        qb(i, j) /= d(i) * d(j);
+      }
+    const double nq = qb.cwiseAbs().colwise().sum().maxCoeff();
+    const double ng = gb.cwiseAbs().colwise().sum().maxCoeff();
+    const double na = ab.cwiseAbs().colwise().sum().maxCoeff();
     const double alpha = (nq > 0.0 && ng > 0.0) ? std::sqrt(nq / ng) : 1.0;
-    const double c = std::max({care.norm_a, std::sqrt(nq * ng), 1e-300});
-    const Eigen::MatrixXd a = p.A / c, g = (alpha / c) * *care.G, q = p.Q / (alpha * c);
+    const double c = std::max({na, std::sqrt(nq * ng), 1e-300});
+    const Eigen::MatrixXd a = ab / c, g = (alpha / c) * gb, q = qb / (alpha * c);
+    // X = D1 (alpha Xs) D1.
+    const Eigen::VectorXd dinv = d.cwiseInverse();
     result.warm_started = care.warm_start != nullptr;
     IpoptOptions o;
     // On the normalised problem; Newton's quadratic convergence leaves X far more accurate than
@@ -212,8 +270,10 @@ class IpoptLmiRiccatiSolver final : public RiccatiSolver {
     if (care.warm_start == nullptr)
       for (double sigma = 1.5; sigma > 0.01; sigma *= 0.5) shifts.push_back(sigma);
     shifts.push_back(0.0);
-    Eigen::MatrixXd xs = care.warm_start != nullptr ? Eigen::MatrixXd(*care.warm_start / alpha)
-                                                    : Eigen::MatrixXd::Zero(care.n, care.n);
+    Eigen::MatrixXd xs =
+        care.warm_start != nullptr
+            ? Eigen::MatrixXd(dinv.asDiagonal() * *care.warm_start * dinv.asDiagonal() / alpha)
+            : Eigen::MatrixXd::Zero(n, n);
     const detail::Vech vech(care.n);
     result.iterations = 0;
     for (double sigma : shifts) {
@@ -232,7 +292,7 @@ class IpoptLmiRiccatiSolver final : public RiccatiSolver {
       }
       xs = vech.symmetric(out.x.head(vech.size));
     }
-    result.X = alpha * xs;
+    result.X = d.asDiagonal() * (alpha * xs) * d.asDiagonal();
     finish(care, result);
   }
 };
