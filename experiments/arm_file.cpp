@@ -45,7 +45,11 @@ auto with_file(const YamlValue& where, Build build) {
 }  // namespace
 
 ArmFile load_arm_file(const std::string& path) {
-  const YamlValue root = load_yaml_file(path);
+  return parse_arm_file(read_input_file(path), path);
+}
+
+ArmFile parse_arm_file(const std::string& text, const std::string& path) {
+  const YamlValue root = parse_yaml_string(text, path);
   root.allow_only(
       {"name", "links", "mass_matrix", "damping", "gravity", "tendons", "nst", "operating_point"});
   ArmFile arm;

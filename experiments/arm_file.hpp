@@ -16,5 +16,7 @@ struct ArmFile {
 };
 
 ArmFile load_arm_file(const std::string& path);
+// The same from the file's text; `path` names it in messages (load_arm_file reads and calls this).
+ArmFile parse_arm_file(const std::string& text, const std::string& path);
 
 }  // namespace sdre

@@ -197,7 +197,11 @@ CertificateConfig load_certificate_section(const YamlValue& section, Eigen::Inde
 }  // namespace
 
 ExperimentConfig load_experiment_file(const std::string& path) {
-  const YamlValue root = load_yaml_file(path);
+  return parse_experiment_file(read_input_file(path), path);
+}
+
+ExperimentConfig parse_experiment_file(const std::string& text, const std::string& path) {
+  const YamlValue root = parse_yaml_string(text, path);
   root.allow_only({"arm", "scenario", "plant", "controllers", "certificate"});
   ExperimentConfig config;
   config.path = path;

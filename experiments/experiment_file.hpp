@@ -91,5 +91,8 @@ struct ExperimentConfig {
 };
 
 ExperimentConfig load_experiment_file(const std::string& path);
+// The same from the file's text; `path` names it in messages and the arm is read relative to its
+// folder (load_experiment_file reads the file and calls this).
+ExperimentConfig parse_experiment_file(const std::string& text, const std::string& path);
 
 }  // namespace sdre

@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <stdexcept>
 #include <utility>
 
@@ -160,20 +162,20 @@ YamlValue parse_yaml_string(const std::string& text, const std::string& name) {
   }
 }
 
-YamlValue load_yaml_file(const std::string& file) {
+std::string read_input_file(const std::string& file) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(file, ec)) {
     throw std::invalid_argument(file + ": no such file (expected a YAML file)");
   }
-  try {
-    return YamlValue(YAML::LoadFile(file), file, "");
-  } catch (const YAML::BadFile&) {
-    throw std::invalid_argument(file + ": cannot be read");
-  } catch (const YAML::Exception& e) {
-    throw std::invalid_argument(file + ":" + std::to_string(e.mark.line + 1) + ":" +
-                                std::to_string(e.mark.column + 1) +
-                                ": YAML syntax error: " + e.msg);
-  }
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw std::invalid_argument(file + ": cannot be read");
+  std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  if (in.bad()) throw std::invalid_argument(file + ": cannot be read");
+  return text;
+}
+
+YamlValue load_yaml_file(const std::string& file) {
+  return parse_yaml_string(read_input_file(file), file);
 }
 
 }  // namespace sdre

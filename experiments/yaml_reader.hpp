@@ -55,8 +55,11 @@ class YamlValue {
   std::string path_;
 };
 
-// Parses a file; a missing file or a syntax error throws std::invalid_argument with the location.
-YamlValue load_yaml_file(const std::string& file);
+// The text of an input file; a missing or unreadable file throws std::invalid_argument.
+std::string read_input_file(const std::string& file);
+// Parses text (named `name` in messages); a syntax error throws std::invalid_argument with the
+// location. load_yaml_file(f) is parse_yaml_string(read_input_file(f), f).
 YamlValue parse_yaml_string(const std::string& text, const std::string& name);
+YamlValue load_yaml_file(const std::string& file);
 
 }  // namespace sdre
