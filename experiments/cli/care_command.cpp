@@ -6,53 +6,19 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <iterator>
 #include <memory>
 #include <nlohmann/json.hpp>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 
+#include "experiments/care_problem.hpp"
 #include "experiments/cli/commands.hpp"
 #include "experiments/json_io.hpp"
 #include "solvers/riccati_solver.hpp"
 
 namespace sdre::cli {
 namespace {
-
-Eigen::MatrixXd read_matrix(const nlohmann::json& doc, const std::string& file,
-                            const std::string& key) {
-  if (!doc.contains(key)) {
-    throw std::invalid_argument(file + ": missing key '" + key + "' (expected a list of rows)");
-  }
-  const nlohmann::json& rows = doc.at(key);
-  if (!rows.is_array() || rows.empty()) {
-    throw std::invalid_argument(file + ": key '" + key + "' must be a non-empty list of rows");
-  }
-  std::size_t cols = 0;
-  for (std::size_t i = 0; i < rows.size(); ++i) {
-    if (!rows[i].is_array() || rows[i].empty()) {
-      throw std::invalid_argument(file + ": key '" + key + "', row " + std::to_string(i + 1) +
-                                  " must be a non-empty list of numbers");
-    }
-    if (i == 0) cols = rows[i].size();
-    if (rows[i].size() != cols) {
-      throw std::invalid_argument(file + ": key '" + key + "' has ragged rows: row " +
-                                  std::to_string(i + 1) + " has " + std::to_string(rows[i].size()) +
-                                  " entries, row 1 has " + std::to_string(cols));
-    }
-  }
-  Eigen::MatrixXd m(rows.size(), cols);
-  for (std::size_t i = 0; i < rows.size(); ++i) {
-    for (std::size_t j = 0; j < cols; ++j) {
-      if (!rows[i][j].is_number()) {
-        throw std::invalid_argument(file + ": key '" + key + "', row " + std::to_string(i + 1) +
-                                    ", column " + std::to_string(j + 1) + " is not a number");
-      }
-      m(i, j) = rows[i][j].get<double>();
-    }
-  }
-  return m;
-}
 
 struct CareOptions {
   std::string backend = "schur";
@@ -62,22 +28,11 @@ struct CareOptions {
 
 void run_care(const CareOptions& options) {
   auto solver = make_riccati_solver(options.backend);  // unknown name: invalid_argument
-  std::ifstream in(options.file);
+  std::ifstream in(options.file, std::ios::binary);
   if (!in) throw std::invalid_argument(options.file + ": cannot open the problem file");
-  nlohmann::json doc;
-  try {
-    doc = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw std::invalid_argument(options.file + ": not valid JSON (" + e.what() + ")");
-  }
-  if (!doc.is_object()) {
-    throw std::invalid_argument(options.file + ": expected an object with keys A, B, Q, R");
-  }
-  const Eigen::MatrixXd A = read_matrix(doc, options.file, "A");
-  const Eigen::MatrixXd B = read_matrix(doc, options.file, "B");
-  const Eigen::MatrixXd Q = read_matrix(doc, options.file, "Q");
-  const Eigen::MatrixXd R = read_matrix(doc, options.file, "R");
-  const RiccatiResult r = solver->solve({A, B, Q, R});
+  const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  const CareProblemFile p = parse_care_problem(text, options.file);
+  const RiccatiResult r = solver->solve({p.A, p.B, p.Q, p.R});
   if (!r.ok()) {
     throw CommandFailure(options.backend + ": " + to_string(r.status) +
                          (r.detail.empty() ? std::string() : " (" + r.detail + ")"));

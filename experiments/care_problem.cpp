@@ -1,0 +1,60 @@
+#include "experiments/care_problem.hpp"
+
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+
+namespace sdre {
+namespace {
+
+Eigen::MatrixXd read_matrix(const nlohmann::json& doc, const std::string& file,
+                            const std::string& key) {
+  if (!doc.contains(key)) {
+    throw std::invalid_argument(file + ": missing key '" + key + "' (expected a list of rows)");
+  }
+  const nlohmann::json& rows = doc.at(key);
+  if (!rows.is_array() || rows.empty()) {
+    throw std::invalid_argument(file + ": key '" + key + "' must be a non-empty list of rows");
+  }
+  std::size_t cols = 0;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    if (!rows[i].is_array() || rows[i].empty()) {
+      throw std::invalid_argument(file + ": key '" + key + "', row " + std::to_string(i + 1) +
+                                  " must be a non-empty list of numbers");
+    }
+    if (i == 0) cols = rows[i].size();
+    if (rows[i].size() != cols) {
+      throw std::invalid_argument(file + ": key '" + key + "' has ragged rows: row " +
+                                  std::to_string(i + 1) + " has " + std::to_string(rows[i].size()) +
+                                  " entries, row 1 has " + std::to_string(cols));
+    }
+  }
+  Eigen::MatrixXd m(rows.size(), cols);
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    for (std::size_t j = 0; j < cols; ++j) {
+      if (!rows[i][j].is_number()) {
+        throw std::invalid_argument(file + ": key '" + key + "', row " + std::to_string(i + 1) +
+                                    ", column " + std::to_string(j + 1) + " is not a number");
+      }
+      m(i, j) = rows[i][j].get<double>();
+    }
+  }
+  return m;
+}
+
+}  // namespace
+
+CareProblemFile parse_care_problem(const std::string& text, const std::string& file) {
+  nlohmann::json doc;
+  try {
+    doc = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw std::invalid_argument(file + ": not valid JSON (" + e.what() + ")");
+  }
+  if (!doc.is_object()) {
+    throw std::invalid_argument(file + ": expected an object with keys A, B, Q, R");
+  }
+  return {read_matrix(doc, file, "A"), read_matrix(doc, file, "B"), read_matrix(doc, file, "Q"),
+          read_matrix(doc, file, "R")};
+}
+
+}  // namespace sdre
