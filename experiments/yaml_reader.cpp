@@ -36,10 +36,15 @@ void YamlValue::fail(const std::string& expected) const {
   throw std::invalid_argument(where() + ": expected " + expected + ", got " + got);
 }
 
+std::string YamlValue::key_name(const YAML::Node& key) const {
+  if (!key.IsScalar()) YamlValue(key, file_, path_).fail("a key that is a plain name");
+  return key.Scalar();
+}
+
 void YamlValue::allow_only(std::initializer_list<const char*> keys) const {
   if (!node_.IsMap()) fail("a mapping");
   for (const auto& entry : node_) {
-    const std::string key = entry.first.as<std::string>();
+    const std::string key = key_name(entry.first);
     bool known = false;
     for (const char* allowed : keys) known = known || key == allowed;
     if (!known) {
@@ -70,7 +75,7 @@ std::optional<YamlValue> YamlValue::optional(const std::string& key) const {
 std::vector<std::string> YamlValue::keys() const {
   if (!node_.IsMap()) fail("a mapping");
   std::vector<std::string> out;
-  for (const auto& entry : node_) out.push_back(entry.first.as<std::string>());
+  for (const auto& entry : node_) out.push_back(key_name(entry.first));
   return out;
 }
 

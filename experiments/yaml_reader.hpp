@@ -50,6 +50,9 @@ class YamlValue {
   const std::string& path() const { return path_; }
 
  private:
+  // The name of a mapping key; a key that is not a plain scalar (`? [a, b]`) is an input error.
+  std::string key_name(const YAML::Node& key) const;
+
   YAML::Node node_;
   std::string file_;
   std::string path_;
