@@ -283,7 +283,7 @@ ExperimentConfig parse_experiment_file(const std::string& text, const std::strin
       }
     }
     if (const auto v = plant->optional("max_steps")) {
-      p.integrator.max_steps = static_cast<std::int64_t>(v->as_positive());
+      p.integrator.max_steps = v->as_whole_number(1, 1'000'000'000);
     }
   }
 

@@ -190,7 +190,7 @@ TuningStudyConfig load_tuning_study(const std::string& path) {
     }
     if (const auto v = p->optional("atol")) ex.plant.integrator.atol = v->as_positive();
     if (const auto v = p->optional("max_steps")) {
-      ex.plant.integrator.max_steps = static_cast<std::int64_t>(v->as_positive());
+      ex.plant.integrator.max_steps = v->as_whole_number(1, 1'000'000'000);
     }
   }
 
@@ -328,7 +328,7 @@ TuningStudyConfig load_tuning_study(const std::string& path) {
     if (const auto v = st.optional("ftol_rel")) stage.nlopt.ftol_rel = nonnegative(*v);
     if (const auto v = st.optional("ftol_abs")) stage.nlopt.ftol_abs = nonnegative(*v);
     if (const auto v = st.optional("population")) {
-      stage.nlopt.population = static_cast<int>(nonnegative(*v));
+      stage.nlopt.population = static_cast<int>(v->as_whole_number(0, 1'000'000));
     }
     if (const auto v = st.optional("seed")) {
       const double seed = nonnegative(*v);

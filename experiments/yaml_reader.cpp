@@ -107,6 +107,15 @@ double YamlValue::as_positive() const {
   return value;
 }
 
+std::int64_t YamlValue::as_whole_number(std::int64_t min, std::int64_t max) const {
+  const double value = as_double();
+  if (!(value >= static_cast<double>(min) && value <= static_cast<double>(max)) ||
+      value != std::floor(value)) {
+    fail("a whole number in [" + std::to_string(min) + ", " + std::to_string(max) + "]");
+  }
+  return static_cast<std::int64_t>(value);
+}
+
 std::string YamlValue::as_string() const {
   if (!node_.IsScalar()) fail("a string");
   return node_.Scalar();

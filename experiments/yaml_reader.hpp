@@ -5,6 +5,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <initializer_list>
 #include <optional>
 #include <string>
@@ -38,6 +39,8 @@ class YamlValue {
 
   double as_double() const;    // a finite number
   double as_positive() const;  // a finite number > 0
+  // A whole number in [min, max] (checked before the conversion: 1e300 is an error, not UB).
+  std::int64_t as_whole_number(std::int64_t min, std::int64_t max) const;
   std::string as_string() const;
   bool as_bool() const;
   std::vector<double> as_vector() const;  // a sequence of finite numbers
