@@ -15,6 +15,27 @@ option(SDRE_WERROR "Treat warnings as errors (CI turns this on)" OFF)
 option(SDRE_BUILD_TESTS "Build the Catch2 test suite" ON)
 option(SDRE_BUILD_BENCHMARKS "Build the benchmarks" ON)
 
+option(SDRE_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(SDRE_FUZZ "Build the libFuzzer targets of tests/fuzz (needs CMAKE_CXX_COMPILER=clang++)" OFF)
+
+# Sanitizers apply to every target (libraries, tests, the executable), so that the `sdre` runs of
+# the tests are checked too. GCC's `undefined` leaves out float-cast-overflow; ask for it.
+set(sdre_sanitizers address,undefined,float-cast-overflow)
+if(SDRE_SANITIZE)
+  add_compile_options(-fsanitize=${sdre_sanitizers} -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined,float-cast-overflow)
+  add_link_options(-fsanitize=${sdre_sanitizers})
+endif()
+if(SDRE_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "SDRE_FUZZ needs libFuzzer: configure with -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  # fuzzer-no-link instruments the libraries; the targets link libFuzzer's main (tests/fuzz).
+  add_compile_options(-fsanitize=fuzzer-no-link,${sdre_sanitizers} -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined,float-cast-overflow)
+  add_link_options(-fsanitize=${sdre_sanitizers})
+endif()
+
 add_library(sdre_warnings INTERFACE)
 target_compile_options(sdre_warnings INTERFACE -Wall -Wextra -Wpedantic $<$<BOOL:${SDRE_WERROR}>:-Werror>)
 
@@ -92,4 +113,7 @@ if(SDRE_BUILD_TESTS)
 endif()
 if(SDRE_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
+endif()
+if(SDRE_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

@@ -3,7 +3,7 @@ BUILD ?= build
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
 
-.PHONY: all deps configure build test demo bench format clean
+.PHONY: all deps configure build test demo bench format clean test-sanitize fuzz
 
 all: build
 
@@ -52,3 +52,27 @@ study-nakayama2015: build
 # The issue-4 speed comparison: `sdre run` end to end against the same loop in SciPy.
 bench-loop: build
 	@/usr/bin/python3 benchmarks/compare_python_loop.py $(BUILD)
+
+# The whole suite under AddressSanitizer + UndefinedBehaviorSanitizer (CMakePresets.json preset
+# asan-ubsan, tree build-asan; the test preset sets ASAN/UBSAN/LSAN_OPTIONS so that any report
+# fails its test, with the third-party leak suppressions of tests/sanitizers/lsan.supp).
+test-sanitize: deps
+	@cmake --preset asan-ubsan > /dev/null
+	@cmake --build --preset asan-ubsan -j $(JOBS) -- --no-print-directory
+	@ctest --preset asan-ubsan -j $(JOBS)
+
+# libFuzzer targets of tests/fuzz (clang++, preset fuzz, tree build-fuzz), each for FUZZ_SECONDS
+# (0: no limit) or FUZZ_RUNS executions, whichever comes first. New inputs go to
+# build-fuzz/corpus/<target>, crashes to build-fuzz/crashes/; the seeds in tests/fuzz/corpus.
+FUZZ_SECONDS ?= 60
+FUZZ_RUNS ?=
+FUZZ_TARGETS ?= arm_file experiment_file care_problem
+fuzz: deps
+	@cmake --preset fuzz > /dev/null
+	@cmake --build --preset fuzz -j $(JOBS) -- --no-print-directory
+	@for t in $(FUZZ_TARGETS); do \
+	  echo "== fuzz $$t"; mkdir -p build-fuzz/corpus/$$t build-fuzz/crashes; \
+	  build-fuzz/bin/$${t}_fuzz -max_total_time=$(FUZZ_SECONDS) $(if $(FUZZ_RUNS),-runs=$(FUZZ_RUNS)) \
+	    -timeout=10 -rss_limit_mb=2048 -max_len=8192 -print_final_stats=1 \
+	    -dict=tests/fuzz/$$t.dict -artifact_prefix=build-fuzz/crashes/$$t- \
+	    build-fuzz/corpus/$$t tests/fuzz/corpus/$$t || exit 1; done
