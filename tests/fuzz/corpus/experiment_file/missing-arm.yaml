@@ -1,0 +1,1 @@
+arm: no-such-arm.yaml
