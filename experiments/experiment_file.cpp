@@ -109,7 +109,8 @@ RegionAxis region_axis(const YamlValue& bounds_value, const std::string& key, Ei
   }
   const bool rate = rest.rfind("dqdot_", 0) == 0;
   const bool angle = !rate && rest.rfind("dq_", 0) == 0;
-  const std::string number = rest.substr(rate ? 6 : 3);
+  // (A key shorter than "dq_" is neither; substr past its end would throw std::out_of_range.)
+  const std::string number = rate || angle ? rest.substr(rate ? 6 : 3) : std::string();
   int joint = 0;
   try {
     std::size_t used = 0;
