@@ -76,6 +76,10 @@ TEST_CASE("arm file: bad input names the file, line and key", "[arm-file][errors
     CHECK_THAT(load_error(with("out_of_range: end-slope", "out_of_range: clamp")),
                Catch::Contains("expected 'end-slope' or 'polynomial'"));
   }
+  SECTION("a key that is not a name (was an escaped YAML::TypedBadConversion)") {
+    CHECK_THAT(load_error(with("damping:", "? [damping]\n:")),
+               Catch::Contains("arm.yaml:13:") && Catch::Contains("a key that is a plain name"));
+  }
   SECTION("syntax error") {
     CHECK_THAT(load_error(with("damping: [0.005, 0.005]", "damping: [0.005, 0.005")),
                Catch::Contains("YAML syntax error"));

@@ -79,6 +79,11 @@ TEST_CASE("experiment file: bad input names the key and the line", "[experiment-
   CHECK_THAT(load_error("arm: ../../data/arms/nakayama2015-printed.yaml", "arm: missing.yaml"),
              Catch::Contains("key 'arm'") && Catch::Contains("no such file"));
   CHECK_THAT(load_error("controllers:", "controlers:"), Catch::Contains("one of the keys"));
+  // A float-to-integer conversion out of range was undefined behaviour (UBSan, issue 7).
+  CHECK_THAT(load_error("rtol: 1.0e-8", "rtol: 1.0e-8, max_steps: 1e300"),
+             Catch::Contains("plant.max_steps") && Catch::Contains("a whole number in [1, "));
+  CHECK_THAT(load_error("rtol: 1.0e-8", "rtol: 1.0e-8, max_steps: 2.5"),
+             Catch::Contains("plant.max_steps"));
 }
 
 TEST_CASE("experiment file: the certificate section", "[experiment-file][certificate]") {
@@ -120,6 +125,11 @@ TEST_CASE("experiment file: the certificate section", "[experiment-file][certifi
              Catch::Contains("unknown state 'dq_3_deg'") && Catch::Contains("j in 1..2"));
   CHECK_THAT(error("certificate:\n  region: {theta_1: [-1, 1]}\n"),
              Catch::Contains("unknown state 'theta_1'"));
+  // Shorter than "dq_": was std::out_of_range from substr (fuzzing, issue 7).
+  for (const char* key : {"dq", "d", "dqdot"}) {
+    CHECK_THAT(error(std::string("certificate:\n  region: {") + key + ": [-1, 1]}\n"),
+               Catch::Contains("unknown state '" + std::string(key) + "'"));
+  }
   CHECK_THAT(error("certificate:\n  region: {dq_1_deg_s: [-1, 1]}\n"),
              Catch::Contains("unknown state"));
   CHECK_THAT(error("certificate:\n  region: {}\n"), Catch::Contains("a mapping of state names"));
