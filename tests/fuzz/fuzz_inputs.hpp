@@ -8,10 +8,13 @@
 // a message without the file's name, and of course crashes, hangs and sanitizer reports.
 #include <algorithm>
 #include <exception>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <typeinfo>
 
+#include "core/bilinear_model.hpp"
+#include "core/operating_point.hpp"
 #include "experiments/arm_file.hpp"
 #include "experiments/care_problem.hpp"
 #include "experiments/experiment_file.hpp"
@@ -35,9 +38,18 @@ std::string expect_only_input_errors(const std::string& file, Read read) {
   return "";
 }
 
+// Then what `sdre model` does with the arm: its operating point and bilinear model (their input
+// errors are statuses of the model, "operating point: ...", without the file's name).
 inline std::string arm_file_input(const std::string& text) {
   const std::string file = "fuzz-arm.yaml";
-  return expect_only_input_errors(file, [&] { parse_arm_file(text, file); });
+  std::optional<ArmFile> arm;
+  const std::string problem =
+      expect_only_input_errors(file, [&] { arm = parse_arm_file(text, file); });
+  if (!problem.empty() || !arm) return problem;
+  return expect_only_input_errors("", [&] {
+    const ArmModel model(arm->parameters);
+    bilinear_approximation(model, solve_operating_point(model, arm->operating_point));
+  });
 }
 
 // Named as a file of experiments/nakayama2015/, so that `arm: ../../data/arms/...` resolves.

@@ -17,4 +17,3 @@ nst:
 operating_point:
   q: [0.1, 0.2, -0.3]
   bias_tension: 5
-  stiffness: [100, 100, 100, 100]
