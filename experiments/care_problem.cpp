@@ -47,7 +47,7 @@ CareProblemFile parse_care_problem(const std::string& text, const std::string& f
   nlohmann::json doc;
   try {
     doc = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // parse_error, and out_of_range for 1e400
     throw std::invalid_argument(file + ": not valid JSON (" + e.what() + ")");
   }
   if (!doc.is_object()) {

@@ -76,6 +76,12 @@ TEST_CASE("sdre care: bad input names the file and the key") {
   r = run("care " + broken);
   CHECK(r.code == 2);
   CHECK(r.out.find("not valid JSON") != std::string::npos);
+  // A number out of double's range was an escaped json out_of_range (exit 3; fuzzing, issue 7).
+  const std::string overflow =
+      write("overflow.json", R"({"A": [[1e400]], "B": [[1]], "Q": [[1]], "R": [[1]]})");
+  r = run("care " + overflow);
+  CHECK(r.code == 2);
+  CHECK(r.out.find("not valid JSON") != std::string::npos);
   r = run("care --backend nope " + missing);
   CHECK(r.code == 2);
   CHECK(r.out.find("'schur', 'newton-kleinman'") != std::string::npos);
