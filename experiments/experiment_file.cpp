@@ -109,7 +109,8 @@ RegionAxis region_axis(const YamlValue& bounds_value, const std::string& key, Ei
   }
   const bool rate = rest.rfind("dqdot_", 0) == 0;
   const bool angle = !rate && rest.rfind("dq_", 0) == 0;
-  const std::string number = rest.substr(rate ? 6 : 3);
+  // (A key shorter than "dq_" is neither; substr past its end would throw std::out_of_range.)
+  const std::string number = rate || angle ? rest.substr(rate ? 6 : 3) : std::string();
   int joint = 0;
   try {
     std::size_t used = 0;
@@ -197,7 +198,11 @@ CertificateConfig load_certificate_section(const YamlValue& section, Eigen::Inde
 }  // namespace
 
 ExperimentConfig load_experiment_file(const std::string& path) {
-  const YamlValue root = load_yaml_file(path);
+  return parse_experiment_file(read_input_file(path), path);
+}
+
+ExperimentConfig parse_experiment_file(const std::string& text, const std::string& path) {
+  const YamlValue root = parse_yaml_string(text, path);
   root.allow_only({"arm", "scenario", "plant", "controllers", "certificate"});
   ExperimentConfig config;
   config.path = path;
@@ -279,7 +284,7 @@ ExperimentConfig load_experiment_file(const std::string& path) {
       }
     }
     if (const auto v = plant->optional("max_steps")) {
-      p.integrator.max_steps = static_cast<std::int64_t>(v->as_positive());
+      p.integrator.max_steps = v->as_whole_number(1, 1'000'000'000);
     }
   }
 

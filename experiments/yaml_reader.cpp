@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <stdexcept>
 #include <utility>
 
@@ -34,10 +36,15 @@ void YamlValue::fail(const std::string& expected) const {
   throw std::invalid_argument(where() + ": expected " + expected + ", got " + got);
 }
 
+std::string YamlValue::key_name(const YAML::Node& key) const {
+  if (!key.IsScalar()) YamlValue(key, file_, path_).fail("a key that is a plain name");
+  return key.Scalar();
+}
+
 void YamlValue::allow_only(std::initializer_list<const char*> keys) const {
   if (!node_.IsMap()) fail("a mapping");
   for (const auto& entry : node_) {
-    const std::string key = entry.first.as<std::string>();
+    const std::string key = key_name(entry.first);
     bool known = false;
     for (const char* allowed : keys) known = known || key == allowed;
     if (!known) {
@@ -68,7 +75,7 @@ std::optional<YamlValue> YamlValue::optional(const std::string& key) const {
 std::vector<std::string> YamlValue::keys() const {
   if (!node_.IsMap()) fail("a mapping");
   std::vector<std::string> out;
-  for (const auto& entry : node_) out.push_back(entry.first.as<std::string>());
+  for (const auto& entry : node_) out.push_back(key_name(entry.first));
   return out;
 }
 
@@ -98,6 +105,15 @@ double YamlValue::as_positive() const {
   const double value = as_double();
   if (!(value > 0.0)) fail("a positive number");
   return value;
+}
+
+std::int64_t YamlValue::as_whole_number(std::int64_t min, std::int64_t max) const {
+  const double value = as_double();
+  if (!(value >= static_cast<double>(min) && value <= static_cast<double>(max)) ||
+      value != std::floor(value)) {
+    fail("a whole number in [" + std::to_string(min) + ", " + std::to_string(max) + "]");
+  }
+  return static_cast<std::int64_t>(value);
 }
 
 std::string YamlValue::as_string() const {
@@ -160,20 +176,20 @@ YamlValue parse_yaml_string(const std::string& text, const std::string& name) {
   }
 }
 
-YamlValue load_yaml_file(const std::string& file) {
+std::string read_input_file(const std::string& file) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(file, ec)) {
     throw std::invalid_argument(file + ": no such file (expected a YAML file)");
   }
-  try {
-    return YamlValue(YAML::LoadFile(file), file, "");
-  } catch (const YAML::BadFile&) {
-    throw std::invalid_argument(file + ": cannot be read");
-  } catch (const YAML::Exception& e) {
-    throw std::invalid_argument(file + ":" + std::to_string(e.mark.line + 1) + ":" +
-                                std::to_string(e.mark.column + 1) +
-                                ": YAML syntax error: " + e.msg);
-  }
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw std::invalid_argument(file + ": cannot be read");
+  std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  if (in.bad()) throw std::invalid_argument(file + ": cannot be read");
+  return text;
+}
+
+YamlValue load_yaml_file(const std::string& file) {
+  return parse_yaml_string(read_input_file(file), file);
 }
 
 }  // namespace sdre

@@ -5,6 +5,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <initializer_list>
 #include <optional>
 #include <string>
@@ -38,6 +39,8 @@ class YamlValue {
 
   double as_double() const;    // a finite number
   double as_positive() const;  // a finite number > 0
+  // A whole number in [min, max] (checked before the conversion: 1e300 is an error, not UB).
+  std::int64_t as_whole_number(std::int64_t min, std::int64_t max) const;
   std::string as_string() const;
   bool as_bool() const;
   std::vector<double> as_vector() const;  // a sequence of finite numbers
@@ -50,13 +53,19 @@ class YamlValue {
   const std::string& path() const { return path_; }
 
  private:
+  // The name of a mapping key; a key that is not a plain scalar (`? [a, b]`) is an input error.
+  std::string key_name(const YAML::Node& key) const;
+
   YAML::Node node_;
   std::string file_;
   std::string path_;
 };
 
-// Parses a file; a missing file or a syntax error throws std::invalid_argument with the location.
-YamlValue load_yaml_file(const std::string& file);
+// The text of an input file; a missing or unreadable file throws std::invalid_argument.
+std::string read_input_file(const std::string& file);
+// Parses text (named `name` in messages); a syntax error throws std::invalid_argument with the
+// location. load_yaml_file(f) is parse_yaml_string(read_input_file(f), f).
 YamlValue parse_yaml_string(const std::string& text, const std::string& name);
+YamlValue load_yaml_file(const std::string& file);
 
 }  // namespace sdre
