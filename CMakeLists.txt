@@ -50,12 +50,13 @@ function(sdre_folder_library name folder)
   add_library(${name} STATIC ${sources})
   target_include_directories(${name} PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}>
                                             $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/generated>)
-  target_link_libraries(${name} PRIVATE sdre_warnings)
+  # BUILD_INTERFACE: the warning flags are ours, not a dependency of the installed libraries.
+  target_link_libraries(${name} PRIVATE $<BUILD_INTERFACE:sdre_warnings>)
 endfunction()
 
 sdre_folder_library(sdre_solvers solvers)
 target_link_libraries(sdre_solvers PUBLIC Eigen3::Eigen
-  PRIVATE ${LAPACK_LIBRARIES} SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense
+  PRIVATE LAPACK::LAPACK SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense
           SUNDIALS::sunlinsoldense PkgConfig::IPOPT ${NLOPT_LIBRARIES} Threads::Threads)
 target_include_directories(sdre_solvers PRIVATE ${NLOPT_INCLUDE_DIRS})
 
@@ -71,11 +72,11 @@ sdre_folder_library(sdre_experiments experiments)
 target_link_libraries(sdre_experiments PUBLIC sdre_analysis yaml-cpp nlohmann_json::nlohmann_json
                                               CLI11::CLI11 Threads::Threads)
 # SLICOT (libslicot-dev): the SB02MD baseline of `sdre bench riccati`, nothing else.
+# An imported target (sdreConfig.cmake recreates it) keeps absolute paths out of the export.
 find_library(SLICOT_LIBRARY slicot REQUIRED)
-target_link_libraries(sdre_experiments PRIVATE ${SLICOT_LIBRARY} ${LAPACK_LIBRARIES})
-# `sdre bench riccati` finds its problem file wherever it is run from.
-set_source_files_properties(${CMAKE_SOURCE_DIR}/experiments/cli/bench_command.cpp PROPERTIES
-                            COMPILE_DEFINITIONS SDRE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_library(SLICOT::SLICOT UNKNOWN IMPORTED)
+set_target_properties(SLICOT::SLICOT PROPERTIES IMPORTED_LOCATION ${SLICOT_LIBRARY})
+target_link_libraries(sdre_experiments PRIVATE SLICOT::SLICOT LAPACK::LAPACK)
 
 add_library(sdre INTERFACE)
 target_link_libraries(sdre INTERFACE sdre_experiments)
@@ -84,6 +85,9 @@ add_library(sdre::sdre ALIAS sdre)
 add_executable(sdre_cli experiments/cli/main.cpp)
 set_target_properties(sdre_cli PROPERTIES OUTPUT_NAME sdre)
 target_link_libraries(sdre_cli PRIVATE sdre_experiments sdre_warnings)
+
+# --- Install: libraries, headers, `sdre`, plots and data, the CMake package sdre::sdre ---------
+include(cmake/sdreInstall.cmake)
 
 # --- Tests and benchmarks ---------------------------------------------------------------------
 if(SDRE_BUILD_TESTS)

@@ -1,16 +1,13 @@
 #include "analysis/certificate_report.hpp"
 
-#include <filesystem>
+#include "analysis/resources.hpp"
 
 namespace sdre {
 
-std::string certificate_report_script() {
-  return (std::filesystem::path(SDRE_SOURCE_DIR) / "analysis" / "plots" / "certificate_report.py")
-      .string();
-}
+std::string certificate_report_script() { return find_resource("plots/certificate_report.py"); }
 
 ReportResult write_certificate_report(const std::string& dir) {
-  return detail::launch_report_script(certificate_report_script(), dir, "certificate.html",
+  return detail::launch_report_script("plots/certificate_report.py", dir, "certificate.html",
                                       "certificate report");
 }
 

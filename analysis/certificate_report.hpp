@@ -12,12 +12,12 @@
 
 namespace sdre {
 
-// Runs SDRE_SYSTEM_PYTHON on certificate_report_script() with dir as its only argument (no
-// shell). ok when dir/certificate.html was written; message is the script's stderr otherwise
-// (it names the file and key when certificate.json is missing or garbled).
+// Runs SDRE_SYSTEM_PYTHON on plots/certificate_report.py (analysis/resources.hpp) with dir as its
+// only argument (no shell). ok when dir/certificate.html was written; message is the script's
+// stderr otherwise (it names the file and key when certificate.json is missing or garbled).
 ReportResult write_certificate_report(const std::string& dir);
 
-// The script write_certificate_report runs.
+// The script write_certificate_report runs; throws std::runtime_error when no copy is found.
 std::string certificate_report_script();
 
 }  // namespace sdre

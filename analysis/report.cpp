@@ -11,7 +11,7 @@
 #include <filesystem>
 #include <vector>
 
-extern char** environ;
+#include "analysis/resources.hpp"
 
 namespace sdre {
 
@@ -39,8 +39,11 @@ ProcessResult run_capturing_stderr(const std::vector<std::string>& args) {
   posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
   posix_spawn_file_actions_adddup2(&actions, pipe_fds[1], STDERR_FILENO);
 
+  // posix_spawn takes char* const argv[]: mutable copies rather than a const_cast.
+  std::vector<std::string> owned(args);
   std::vector<char*> argv;
-  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.reserve(owned.size() + 1);
+  for (std::string& a : owned) argv.push_back(a.data());
   argv.push_back(nullptr);
   pid_t pid = 0;
   const int rc = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
@@ -80,22 +83,23 @@ std::string trimmed(std::string text) {
 
 }  // namespace
 
-std::string run_report_script() {
-  return (std::filesystem::path(SDRE_SOURCE_DIR) / "analysis" / "plots" / "run_report.py").string();
-}
+std::string run_report_script() { return find_resource("plots/run_report.py"); }
 
 namespace detail {
 
-ReportResult launch_report_script(const std::string& script, const std::string& dir,
+ReportResult launch_report_script(const std::string& script_name, const std::string& dir,
                                   const std::string& html_name,
                                   const std::string& prefix) noexcept {
   ReportResult report;
+  std::string script = script_name;
   try {
-    std::error_code ec;
-    if (!std::filesystem::is_regular_file(script, ec)) {
-      report.message = prefix + ": the plotting script " + script + " is missing";
+    const ResourceLookup found = locate_resource(script_name);
+    if (!found) {
+      report.message = prefix + ": the plotting script is missing: " + found.error;
       return report;
     }
+    script = found.path;
+    std::error_code ec;
     const ProcessResult run = run_capturing_stderr({SDRE_SYSTEM_PYTHON, script, dir});
     report.message = trimmed(run.stderr_text);
     if (!run.started) {
@@ -131,7 +135,7 @@ ReportResult launch_report_script(const std::string& script, const std::string& 
 }  // namespace detail
 
 ReportResult write_run_report(const std::string& run_dir) {
-  return detail::launch_report_script(run_report_script(), run_dir, "report.html", "report");
+  return detail::launch_report_script("plots/run_report.py", run_dir, "report.html", "report");
 }
 
 std::string html_escape(const std::string& text) {

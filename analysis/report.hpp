@@ -15,12 +15,13 @@ struct ReportResult {
   std::string message;    // the script's stderr: why it failed, or warnings when ok
 };
 
-// Runs SDRE_SYSTEM_PYTHON on SDRE_SOURCE_DIR/analysis/plots/run_report.py with run_dir as its
+// Runs SDRE_SYSTEM_PYTHON on plots/run_report.py (found by locate_resource, analysis/resources.hpp)
+// with run_dir as its
 // only argument (no shell, so no path needs quoting). Writes run_dir/figures/*.{png,svg} and
 // run_dir/report.html.
 ReportResult write_run_report(const std::string& run_dir);
 
-// The script write_run_report runs.
+// The script write_run_report runs; throws std::runtime_error when no copy is found.
 std::string run_report_script();
 
 // text with & < > " ' replaced by character references, safe in HTML text and attribute values.
@@ -28,11 +29,12 @@ std::string html_escape(const std::string& text);
 
 namespace detail {
 
-// The launcher every report shares (run, certificate, tuning) (defined in report.cpp): runs
-// SDRE_SYSTEM_PYTHON on script with dir as its argument via posix_spawn, then checks that
+// The launcher every report shares (run, certificate, tuning) (defined in report.cpp): finds
+// script_name (e.g. "plots/run_report.py") with locate_resource, runs SDRE_SYSTEM_PYTHON on it
+// with dir as its argument via posix_spawn, then checks that
 // dir/html_name exists. Messages that are not the script's own start with "<prefix>: ". Never
 // throws.
-ReportResult launch_report_script(const std::string& script, const std::string& dir,
+ReportResult launch_report_script(const std::string& script_name, const std::string& dir,
                                   const std::string& html_name, const std::string& prefix) noexcept;
 
 }  // namespace detail

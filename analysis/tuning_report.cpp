@@ -1,16 +1,14 @@
 #include "analysis/tuning_report.hpp"
 
-#include <filesystem>
+#include "analysis/resources.hpp"
 
 namespace sdre {
 
-std::string tuning_report_script() {
-  return (std::filesystem::path(SDRE_SOURCE_DIR) / "analysis" / "plots" / "tuning_report.py")
-      .string();
-}
+std::string tuning_report_script() { return find_resource("plots/tuning_report.py"); }
 
 ReportResult write_tuning_report(const std::string& dir) {
-  return detail::launch_report_script(tuning_report_script(), dir, "tuning.html", "tuning report");
+  return detail::launch_report_script("plots/tuning_report.py", dir, "tuning.html",
+                                      "tuning report");
 }
 
 }  // namespace sdre

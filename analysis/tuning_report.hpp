@@ -11,9 +11,10 @@
 
 namespace sdre {
 
-// Runs SDRE_SYSTEM_PYTHON on SDRE_SOURCE_DIR/analysis/plots/tuning_report.py DIR.
+// Runs SDRE_SYSTEM_PYTHON on plots/tuning_report.py (see analysis/resources.hpp) DIR.
 ReportResult write_tuning_report(const std::string& dir);
 
+// The script write_tuning_report runs; throws std::runtime_error when no copy is found.
 std::string tuning_report_script();
 
 }  // namespace sdre

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "analysis/resources.hpp"
 #include "experiments/cli/commands.hpp"
 #include "experiments/json_io.hpp"
 #include "sdre/version.hpp"
@@ -144,7 +145,8 @@ struct BenchOptions {
   bool json = false;
   int repetitions = 5;
   int samples = 2000;
-  std::string data;
+  std::string data;        // --problem; the shipped problem (analysis/resources.hpp) by default
+  std::string data_error;  // why the shipped problem was not found, when data is empty
 };
 
 // Forward errors ||X - X_exact||_F / ||X_exact||_F on the CAREX closed-form cases, with the
@@ -208,6 +210,7 @@ void run_bench(const BenchOptions& o) {
   }
   if (o.repetitions < 1) throw std::invalid_argument("--repetitions must be >= 1");
   if (o.samples < 2) throw std::invalid_argument("--samples must be >= 2");
+  if (o.data.empty()) throw std::invalid_argument(o.data_error + " (or pass --problem FILE)");
   const Series sweep = paper_sweep(o.data, o.samples);
   nlohmann::json cases = nlohmann::json::array();
   double slicot_us = 0.0;
@@ -276,7 +279,9 @@ void run_bench(const BenchOptions& o) {
 
 void add_bench_command(CLI::App& app) {
   auto o = std::make_shared<BenchOptions>();
-  o->data = std::string(SDRE_SOURCE_DIR) + "/data/benchmarks/nakayama2015-printed-sdre.json";
+  const ResourceLookup problem = locate_resource("data/benchmarks/nakayama2015-printed-sdre.json");
+  o->data = problem.path;
+  o->data_error = problem.error;
   CLI::App* bench = app.add_subcommand("bench", "Benchmarks: riccati, carex");
   bench->add_option("what", o->what, "Which benchmark: riccati (timings), carex (accuracy)")
       ->required();
