@@ -11,3 +11,6 @@ target_compile_definitions(sdre_tests PRIVATE
   SDRE_CLI_PATH="$<TARGET_FILE:sdre_cli>")
 add_dependencies(sdre_tests sdre_cli)
 catch_discover_tests(sdre_tests WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
+
+# --- The install tree and a consumer of the installed package (tests/install) ----------------
+add_subdirectory(install)
