@@ -3,7 +3,7 @@ BUILD ?= build
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
 
-.PHONY: all deps configure build test demo bench format clean
+.PHONY: all deps configure build test demo bench format lint clean
 
 all: build
 
@@ -38,6 +38,10 @@ bench: build
 
 format:
 	@clang-format -i $$(git ls-files '*.cpp' '*.hpp')
+
+# clang-tidy (.clang-tidy) with the build's compile_commands.json, and the clang-format check.
+lint: configure
+	@JOBS=$(JOBS) scripts/lint $(BUILD)
 
 clean:
 	@rm -rf $(BUILD)

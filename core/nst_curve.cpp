@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numeric>
 #include <sstream>
 #include <stdexcept>
 #include <utility>
@@ -108,55 +109,58 @@ void NstCurve::find_kinks() {
   std::sort(kinks_.begin(), kinks_.end());
 }
 
-double NstCurve::polynomial(double l) const {
+double NstCurve::polynomial(double elongation) const {
+  const auto& c = settings_.coefficients;
+  return std::accumulate(c.rbegin(), c.rend(), 0.0, [elongation](double value, double ck) {
+    return value * elongation + ck;  // Horner
+  });
+}
+
+double NstCurve::polynomial_slope(double elongation) const {
   double value = 0.0;
   const auto& c = settings_.coefficients;
-  for (auto it = c.rbegin(); it != c.rend(); ++it) value = value * l + *it;  // Horner
+  for (std::size_t k = c.size() - 1; k >= 1; --k)
+    value = value * elongation + static_cast<double>(k) * c[k];
   return value;
 }
 
-double NstCurve::polynomial_slope(double l) const {
-  double value = 0.0;
-  const auto& c = settings_.coefficients;
-  for (std::size_t k = c.size() - 1; k >= 1; --k) value = value * l + static_cast<double>(k) * c[k];
-  return value;
-}
-
-double NstCurve::polynomial_curvature(double l) const {
+double NstCurve::polynomial_curvature(double elongation) const {
   double value = 0.0;
   const auto& c = settings_.coefficients;
   for (std::size_t k = c.size() - 1; k >= 2; --k) {
-    value = value * l + static_cast<double>(k * (k - 1)) * c[k];
+    value = value * elongation + static_cast<double>(k * (k - 1)) * c[k];
   }
   return value;
 }
 
-TensionSample NstCurve::evaluate_polynomial(double l, TendonRegime regime) const {
-  const double f = polynomial(l);
+TensionSample NstCurve::evaluate_polynomial(double elongation, TendonRegime regime) const {
+  const double f = polynomial(elongation);
   if (f <= 0.0)
     return {0.0, 0.0, regime == TendonRegime::kInRange ? TendonRegime::kClipped : regime};
-  return {f, polynomial_slope(l), regime};
+  return {f, polynomial_slope(elongation), regime};
 }
 
-TensionSample NstCurve::evaluate(double l) const {
-  if (!(l > 0.0)) return {0.0, 0.0, TendonRegime::kSlack};  // also NaN: no tension, flagged slack
-  const bool below = l < settings_.fit_min;
-  const bool above = l > settings_.fit_max;
-  if (!below && !above) return evaluate_polynomial(l, TendonRegime::kInRange);
+TensionSample NstCurve::evaluate(double elongation) const {
+  if (!(elongation > 0.0))
+    return {0.0, 0.0, TendonRegime::kSlack};  // also NaN: no tension, flagged slack
+  const bool below = elongation < settings_.fit_min;
+  const bool above = elongation > settings_.fit_max;
+  if (!below && !above) return evaluate_polynomial(elongation, TendonRegime::kInRange);
   const TendonRegime regime = below ? TendonRegime::kBelowRange : TendonRegime::kAboveRange;
-  if (settings_.policy == OutOfRangePolicy::kPolynomial) return evaluate_polynomial(l, regime);
+  if (settings_.policy == OutOfRangePolicy::kPolynomial)
+    return evaluate_polynomial(elongation, regime);
   const double end = below ? settings_.fit_min : settings_.fit_max;
   const TensionSample at_end = evaluate_polynomial(end, regime);
-  const double f = at_end.tension + at_end.stiffness * (l - end);
+  const double f = at_end.tension + at_end.stiffness * (elongation - end);
   if (f <= 0.0) return {0.0, 0.0, regime};
   return {f, at_end.stiffness, regime};
 }
 
-double NstCurve::curvature(double l) const {
-  const TensionSample s = evaluate(l);
+double NstCurve::curvature(double elongation) const {
+  const TensionSample s = evaluate(elongation);
   if (s.tension <= 0.0) return 0.0;
   if (s.out_of_range() && settings_.policy == OutOfRangePolicy::kEndSlope) return 0.0;
-  return polynomial_curvature(l);
+  return polynomial_curvature(elongation);
 }
 
 namespace {

@@ -47,6 +47,7 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <utility>
 #include <vector>
 
 #include "solvers/ipopt_nlp.hpp"
@@ -58,9 +59,12 @@ namespace {
 
 class RiccatiLmiNlp final : public SmoothNlp {
  public:
-  RiccatiLmiNlp(const Eigen::MatrixXd& a, const Eigen::MatrixXd& g, const Eigen::MatrixXd& q,
-                const Eigen::MatrixXd& x0)
-      : v_(static_cast<int>(a.rows())), factor_{v_, v_.size}, a_(a), g_(g), q_(q) {
+  RiccatiLmiNlp(Eigen::MatrixXd a, Eigen::MatrixXd g, Eigen::MatrixXd q, const Eigen::MatrixXd& x0)
+      : v_(static_cast<int>(a.rows())),
+        factor_{v_, v_.size},
+        a_(std::move(a)),
+        g_(std::move(g)),
+        q_(std::move(q)) {
     x0_.resize(2 * v_.size);
     v_.pack(x0, x0_.head(v_.size));
     Eigen::MatrixXd s0 = ric(x0);

@@ -22,9 +22,8 @@ using Ipopt::Number;
 
 class Adapter final : public Ipopt::TNLP {
  public:
-  Adapter(SmoothNlp& nlp, IpoptOutcome& out) : nlp_(nlp), out_(out) {
-    n_ = nlp.num_variables();
-    m_ = nlp.num_constraints();
+  Adapter(SmoothNlp& nlp, IpoptOutcome& out)
+      : nlp_(nlp), out_(out), n_(nlp.num_variables()), m_(nlp.num_constraints()) {
     nlp.jacobian_structure(jac_rows_, jac_cols_);
     if (nlp.has_hessian()) nlp.hessian_structure(hess_rows_, hess_cols_);
     if (jac_rows_.size() != jac_cols_.size() || hess_rows_.size() != hess_cols_.size())

@@ -7,20 +7,22 @@
 #include "sdre/version.hpp"
 
 int main(int argc, char** argv) {
-  CLI::App app{"sdre: state-dependent Riccati equation control of tendon-driven robot arms"};
-  app.set_version_flag("--version",
-                       std::string("sdre ") + sdre::kVersion + " (git " + sdre::kGitRevision + ")");
-  app.require_subcommand(1);
-  sdre::cli::add_model_command(app);
-  sdre::cli::add_run_command(app);
-  sdre::cli::add_certify_command(app);
-  sdre::cli::add_care_command(app);
-  sdre::cli::add_bench_command(app);
-  sdre::cli::add_tune_command(app);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+  try {  // also around the set-up: building the command line allocates
+    CLI::App app{"sdre: state-dependent Riccati equation control of tendon-driven robot arms"};
+    app.set_version_flag(
+        "--version", std::string("sdre ") + sdre::kVersion + " (git " + sdre::kGitRevision + ")");
+    app.require_subcommand(1);
+    sdre::cli::add_model_command(app);
+    sdre::cli::add_run_command(app);
+    sdre::cli::add_certify_command(app);
+    sdre::cli::add_care_command(app);
+    sdre::cli::add_bench_command(app);
+    sdre::cli::add_tune_command(app);
+    try {
+      app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+      return app.exit(e);
+    }
   } catch (const std::invalid_argument& e) {
     std::cerr << "sdre: error: " << e.what() << "\n";
     return 2;
