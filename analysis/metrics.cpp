@@ -27,28 +27,28 @@ double weighted_integral(const std::vector<double>& t, const Eigen::Ref<const Ei
 }
 }  // namespace
 
-double settling_time(const std::vector<double>& t, const Eigen::Ref<const Eigen::MatrixXd>& e,
-                     double band_fraction) {
-  check_shapes(t, e);
+double settling_time(const std::vector<double>& t,
+                     const Eigen::Ref<const Eigen::MatrixXd>& joint_error, double band_fraction) {
+  check_shapes(t, joint_error);
   if (t.empty()) return -1.0;
-  const double band = band_fraction * e.row(0).cwiseAbs().maxCoeff();
+  const double band = band_fraction * joint_error.row(0).cwiseAbs().maxCoeff();
   // Walk backwards to the last sample outside the band; settled from the next one.
-  for (Eigen::Index k = e.rows() - 1; k >= 0; --k) {
-    if (e.row(k).cwiseAbs().maxCoeff() > band) {
-      return k + 1 < e.rows() ? t[static_cast<std::size_t>(k + 1)] : -1.0;
+  for (Eigen::Index k = joint_error.rows() - 1; k >= 0; --k) {
+    if (joint_error.row(k).cwiseAbs().maxCoeff() > band) {
+      return k + 1 < joint_error.rows() ? t[static_cast<std::size_t>(k + 1)] : -1.0;
     }
   }
   return t.front();
 }
 
 double integral_absolute_error(const std::vector<double>& t,
-                               const Eigen::Ref<const Eigen::MatrixXd>& e) {
-  return weighted_integral(t, e, [](double) { return 1.0; });
+                               const Eigen::Ref<const Eigen::MatrixXd>& joint_error) {
+  return weighted_integral(t, joint_error, [](double) { return 1.0; });
 }
 
 double integral_time_absolute_error(const std::vector<double>& t,
-                                    const Eigen::Ref<const Eigen::MatrixXd>& e) {
-  return weighted_integral(t, e, [](double s) { return s; });
+                                    const Eigen::Ref<const Eigen::MatrixXd>& joint_error) {
+  return weighted_integral(t, joint_error, [](double s) { return s; });
 }
 
 }  // namespace sdre

@@ -52,7 +52,7 @@ const Sweep& paper_sweep() {
     const int samples = 2000;
     for (int k = 0; k < samples; ++k) {
       const double dq2 = (-90.0 + 135.0 * k / (samples - 1)) * M_PI / 180.0;
-      s.B.push_back(E + F * dq2);
+      s.B.emplace_back(E + F * dq2);
     }
     return s;
   }();

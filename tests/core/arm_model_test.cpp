@@ -21,7 +21,7 @@ std::vector<Eigen::Vector2d> com_positions(const ArmParameters& p, const Eigen::
   for (std::size_t i = 0; i < p.links.size(); ++i) {
     phi += q[static_cast<Eigen::Index>(i)];
     const Eigen::Vector2d u(std::cos(phi), std::sin(phi));
-    out.push_back(joint + p.links[i].com_distance * u);
+    out.emplace_back(joint + p.links[i].com_distance * u);
     joint += p.links[i].length * u;
   }
   return out;
