@@ -4,7 +4,9 @@
 // Usage: sdre_consumer SHARE_DIR, where SHARE_DIR is the share/sdre the files must come from.
 #include <cstdlib>
 #include <filesystem>
+#include <iomanip>
 #include <iostream>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -21,6 +23,12 @@ int failures = 0;
 void check(bool ok, const std::string& what) {
   std::cout << (ok ? "ok:     " : "FAILED: ") << what << "\n";
   if (!ok) ++failures;
+}
+
+std::string scientific(double value) {
+  std::ostringstream out;
+  out << std::scientific << std::setprecision(2) << value;
+  return out.str();
 }
 
 bool same_file(const std::string& a, const std::filesystem::path& b) {
@@ -64,8 +72,8 @@ int main(int argc, char** argv) {
                           (result.closed_loop_eigenvalues.real().array() < 0.0).all();
       check(result.ok() && result.residual < 1e-10 && result.X.isApprox(result.X.transpose()) &&
                 stable,
-            std::string(backend) + ": residual " + std::to_string(result.residual) +
-                ", X symmetric, A - B K Hurwitz");
+            std::string(backend) + ": residual " + scientific(result.residual) +
+                " < 1e-10, X symmetric, A - B K Hurwitz");
     }
 
     bool threw = false;
