@@ -4,6 +4,7 @@
 #include <Eigen/Eigenvalues>
 #include <limits>
 #include <stdexcept>
+#include <utility>
 
 namespace sdre {
 
@@ -15,9 +16,13 @@ double largest_eigenvalue(const Eigen::MatrixXd& symmetric) {
 }
 }  // namespace
 
-CertificateEvaluator::CertificateEvaluator(const SdlrModel& model, const Eigen::MatrixXd& q,
+CertificateEvaluator::CertificateEvaluator(const SdlrModel& model, Eigen::MatrixXd q,
                                            const Eigen::MatrixXd& r, const std::string& backend)
-    : model_(model), q_(q), r_(r), r_inv_(r.inverse()), solver_(make_riccati_solver(backend)) {}
+    : model_(model),
+      q_(std::move(q)),
+      r_(r),
+      r_inv_(r.inverse()),
+      solver_(make_riccati_solver(backend)) {}
 
 bool CertificateEvaluator::solve(const Eigen::Ref<const Eigen::VectorXd>& x,
                                  CertificatePoint& point) {

@@ -38,7 +38,7 @@ struct CertificatePoint {
 class CertificateEvaluator {
  public:
   // The model must outlive the evaluator. Throws std::invalid_argument for an unknown backend.
-  CertificateEvaluator(const SdlrModel& model, const Eigen::MatrixXd& q, const Eigen::MatrixXd& r,
+  CertificateEvaluator(const SdlrModel& model, Eigen::MatrixXd q, const Eigen::MatrixXd& r,
                        const std::string& backend = "schur");
 
   // X(x), and the certificate with ẋ from the model's own closed loop ẋ = A(x)x + B(x)u,

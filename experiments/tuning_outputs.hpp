@@ -14,7 +14,8 @@
 
 namespace sdre {
 
-struct TuningOutputs {
+// clang-tidy 14 blames the implicit members for nlohmann::json's, which are noexcept.
+struct TuningOutputs {         // NOLINT(bugprone-exception-escape)
   nlohmann::json tuning;       // what DIR/tuning.json holds
   ReportResult run_report;     // DIR/best/report.html
   ReportResult tuning_report;  // DIR/tuning.html
