@@ -95,7 +95,7 @@ class RiccatiLmiNlp final : public SmoothNlp {
     // definite, and the first step is a good one); otherwise Ipopt's own least-squares estimate.
     LyapunovSolver lyapunov;
     Eigen::MatrixXd w;
-    const Eigen::MatrixXd act = (a - g * x0).transpose();
+    const Eigen::MatrixXd act = (a_ - g_ * x0).transpose();
     if (lyapunov.solve(act, -Eigen::MatrixXd::Identity(v_.n, v_.n), w) ==
             LyapunovStatus::kSuccess &&
         w.allFinite() &&
