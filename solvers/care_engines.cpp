@@ -256,8 +256,10 @@ NewtonOutcome NewtonCare::iterate(const PreparedCare& care, const RiccatiSetting
   auto done = [&](bool converged) {
     out.converged = converged;
     if (out.iterations > 0 && settings.estimate_rcond) {
+      // NaN after a Bartels-Stewart step (no single linear solve to estimate): not a failure.
       out.rcond = last->rcond();
-      if (!(out.rcond >= last->settings().min_rcond)) out.status = RiccatiStatus::kNoConvergence;
+      if (!std::isnan(out.rcond) && !(out.rcond >= last->settings().min_rcond))
+        out.status = RiccatiStatus::kNoConvergence;
     }
     return out;
   };

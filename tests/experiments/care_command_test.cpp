@@ -82,6 +82,12 @@ TEST_CASE("sdre care: bad input names the file and the key") {
   r = run("care " + overflow);
   CHECK(r.code == 2);
   CHECK(r.out.find("not valid JSON") != std::string::npos);
+  // JSON has no NaN or infinity literals: a file that writes them is not JSON.
+  const std::string nan =
+      write("nan.json", R"({"A": [[NaN]], "B": [[1]], "Q": [[1]], "R": [[1]]})");
+  r = run("care " + nan);
+  CHECK(r.code == 2);
+  CHECK(r.out.find("not valid JSON") != std::string::npos);
   r = run("care --backend nope " + missing);
   CHECK(r.code == 2);
   CHECK(r.out.find("'schur', 'newton-kleinman'") != std::string::npos);

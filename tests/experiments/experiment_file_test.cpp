@@ -57,6 +57,11 @@ TEST_CASE("experiment file: the paper's experiment", "[experiment-file]") {
 }
 
 TEST_CASE("experiment file: bad input names the key and the line", "[experiment-file][errors]") {
+  CHECK_THAT(load_error("duration: 1.0", "duration: .nan"),
+             Catch::Contains("key 'scenario.duration'") &&
+                 Catch::Contains("expected a finite number, got '.nan'"));
+  CHECK_THAT(load_error("duration: 1.0", "duration: .inf"),
+             Catch::Contains("expected a finite number, got '.inf'"));
   CHECK_THAT(load_error("duration: 1.0", "duraton: 1.0"),
              Catch::Contains("experiment.yaml:6:") && Catch::Contains("key 'scenario.duraton'"));
   CHECK_THAT(load_error("duration: 1.0", "duration: -1"),

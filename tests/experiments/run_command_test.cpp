@@ -112,3 +112,16 @@ TEST_CASE("sdre run: bad experiments exit 2 with the key and line", "[cli][run][
   CHECK_THAT(result.output, Catch::Contains("bad.yaml:1:") && Catch::Contains("no such file"));
   CHECK(!std::filesystem::exists(dir.path("o")));  // nothing created for a bad input
 }
+
+TEST_CASE("sdre run: an output directory that cannot be created exits 2 naming it",
+          "[cli][run][errors]") {
+  const sdre::test::TempDir dir;
+  const std::string experiment = short_experiment(dir);
+  // A regular file where a parent directory should be (a permission test would pass as root).
+  const std::string blocker = dir.write("blocker", "not a directory\n");
+  const auto result =
+      sdre::test::run_sdre("run " + experiment + " --out " + blocker + "/out --no-report --quiet");
+  CHECK(result.exit_code == 2);
+  CHECK_THAT(result.output,
+             Catch::Contains("--out " + blocker + "/out") && Catch::Contains("cannot be created"));
+}

@@ -7,6 +7,7 @@
 #include <Eigen/Dense>
 #include <atomic>
 #include <catch2/catch.hpp>
+#include <random>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -284,5 +285,33 @@ TEST_CASE("after the first call for a size, solve allocates nothing") {
       REQUIRE(result.ok());
       CHECK(g_allocations == 0);
     }
+  }
+}
+
+TEST_CASE("Newton-Kleinman warm starts above the Kronecker size (Bartels-Stewart steps)") {
+  // n = 5..8 > kronecker_max_n: the warm start's Hurwitz test is an eigenvalue computation and
+  // every Newton step a Bartels-Stewart solve. The previous X of a slightly different problem.
+  std::mt19937 rng(7);
+  std::normal_distribution<double> normal;
+  for (int n : {5, 8}) {
+    INFO("n = " << n);
+    MatrixXd A(n, n), B(n, 2);
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) A(i, j) = normal(rng);
+    for (int j = 0; j < 2; ++j)
+      for (int i = 0; i < n; ++i) B(i, j) = normal(rng);
+    const MatrixXd Q = MatrixXd::Identity(n, n), R = MatrixXd::Identity(2, 2);
+    auto schur = sdre::make_riccati_solver("schur");
+    auto newton = sdre::make_riccati_solver("newton-kleinman");
+    const sdre::RiccatiResult start = schur->solve({A, B, Q, R});
+    REQUIRE(start.ok());
+    const MatrixXd B2 = 1.01 * B;
+    const sdre::RiccatiResult reference = schur->solve({A, B2, Q, R});
+    const sdre::RiccatiResult warm = newton->solve({A, B2, Q, R}, start.X);
+    INFO(sdre::to_string(warm.status) << " " << warm.detail);
+    REQUIRE(warm.ok());
+    CHECK(warm.warm_started);
+    CHECK(warm.iterations >= 1);
+    CHECK((warm.X - reference.X).norm() <= 1e-10 * reference.X.norm());
   }
 }
