@@ -1,5 +1,7 @@
 // `sdre run`: the executable end to end on a short run of the paper's experiment.
+#include <algorithm>
 #include <catch2/catch.hpp>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -124,4 +126,28 @@ TEST_CASE("sdre run: an output directory that cannot be created exits 2 naming i
   CHECK(result.exit_code == 2);
   CHECK_THAT(result.output,
              Catch::Contains("--out " + blocker + "/out") && Catch::Contains("cannot be created"));
+}
+
+TEST_CASE("sdre run: SIGINT or SIGTERM leaves an interrupted summary with what was computed",
+          "[cli][run][signals]") {
+  for (const char* signal : {"INT", "TERM"}) {
+    INFO("SIG" << signal);
+    const sdre::test::TempDir dir;
+    const std::string experiment = short_experiment(dir, "100");  // far longer than the test waits
+    const std::string out = dir.path("out");
+    // The shell's background job ignores SIGINT by POSIX; sdre installs its own handler anyway.
+    const std::string script = std::string(SDRE_CLI_PATH) + " run " + experiment + " --out " + out +
+                               " --no-report --quiet > " + dir.path("log") +
+                               " 2>&1 & pid=$!; for i in $(seq 300); do [ -e " + out +
+                               " ] && break; sleep 0.1; done; sleep 0.5; kill -" + signal +
+                               " $pid; wait $pid; echo $? > " + dir.path("code");
+    REQUIRE(std::system(("/bin/sh -c '" + script + "'").c_str()) == 0);
+    const int code = std::stoi(read(dir.path("code")));
+    INFO(read(dir.path("log")));
+    CHECK(code != 0);
+    const auto summary = nlohmann::json::parse(read(out + "/summary.json"));
+    CHECK(summary["status"] == "interrupted");
+    const std::string csv = read(out + "/SDRE/trajectory.csv");
+    CHECK(std::count(csv.begin(), csv.end(), '\n') > 2);  // the samples up to the stop are kept
+  }
 }
