@@ -13,4 +13,9 @@ add_dependencies(sdre_tests sdre_cli)
 catch_discover_tests(sdre_tests WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
 
 # --- The install tree and a consumer of the installed package (tests/install) ----------------
-add_subdirectory(install)
+# Not in a sanitized tree: its static libraries need consumers linked with the same -fsanitize
+# flags, which the package does not export. Packaging is what these tests check, and the normal
+# build (make test) runs them.
+if(NOT SDRE_SANITIZE)
+  add_subdirectory(install)
+endif()
