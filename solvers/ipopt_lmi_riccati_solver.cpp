@@ -117,10 +117,7 @@ class RiccatiLmiNlp final : public SmoothNlp {
   int num_constraints() const override { return v_.size; }
   void bounds(Eigen::Ref<Eigen::VectorXd> xl, Eigen::Ref<Eigen::VectorXd> xu,
               Eigen::Ref<Eigen::VectorXd> gl, Eigen::Ref<Eigen::VectorXd> gu) const override {
-    xl.setConstant(-1e19);
-    xu.setConstant(1e19);
-    gl.setZero();
-    gu.setZero();
+    detail::free_variables_zero_constraints(xl, xu, gl, gu);
   }
   void starting_point(Eigen::Ref<Eigen::VectorXd> x) const override { x = x0_; }
 

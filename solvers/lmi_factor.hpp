@@ -12,6 +12,17 @@
 
 namespace sdre::detail {
 
+// The bounds of every factor-form LMI: all variables free, every constraint vech(...) = 0.
+inline void free_variables_zero_constraints(Eigen::Ref<Eigen::VectorXd> xl,
+                                            Eigen::Ref<Eigen::VectorXd> xu,
+                                            Eigen::Ref<Eigen::VectorXd> gl,
+                                            Eigen::Ref<Eigen::VectorXd> gu) {
+  xl.setConstant(-1e19);  // Ipopt's "no bound"
+  xu.setConstant(1e19);
+  gl.setZero();
+  gu.setZero();
+}
+
 struct Vech {
   explicit Vech(int n_) : n(n_), size(n_ * (n_ + 1) / 2) {
     for (int j = 0; j < n; ++j)

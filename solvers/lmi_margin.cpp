@@ -21,10 +21,7 @@ class MarginNlp final : public SmoothNlp {
   int num_constraints() const override { return v_.size; }
   void bounds(Eigen::Ref<Eigen::VectorXd> xl, Eigen::Ref<Eigen::VectorXd> xu,
               Eigen::Ref<Eigen::VectorXd> gl, Eigen::Ref<Eigen::VectorXd> gu) const override {
-    xl.setConstant(-1e19);
-    xu.setConstant(1e19);
-    gl.setZero();
-    gu.setZero();
+    detail::free_variables_zero_constraints(xl, xu, gl, gu);
   }
   // ||D||_F = 1, so lambda_max(D) <= 1 and 2 I - D >= I: a strictly feasible start.
   void starting_point(Eigen::Ref<Eigen::VectorXd> x) const override {

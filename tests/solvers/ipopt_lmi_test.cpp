@@ -18,6 +18,7 @@
 #include "solvers/ipopt_nlp.hpp"
 #include "solvers/lmi_margin.hpp"
 #include "solvers/riccati_solver.hpp"
+#include "tests/support/paper_sdre.hpp"
 
 namespace {
 
@@ -80,25 +81,9 @@ double csdp_margin(const MatrixXd& D, const std::string& stem) {
 
 // The paper's SDRE as printed (data/benchmarks/nakayama2015-printed-sdre.json): B(dq2) = E + F2
 // dq2.
-struct PaperSdre {
-  MatrixXd A, E, F2, Q, R;
-};
-
-MatrixXd matrix_from_json(const nlohmann::json& rows) {
-  MatrixXd m(rows.size(), rows.at(0).size());
-  for (std::size_t i = 0; i < rows.size(); ++i)
-    for (std::size_t j = 0; j < rows[i].size(); ++j) m(i, j) = rows[i][j].get<double>();
-  return m;
-}
-
-PaperSdre load_paper() {
-  std::ifstream in(std::string(SDRE_SOURCE_DIR) +
-                   "/data/benchmarks/nakayama2015-printed-sdre.json");
-  REQUIRE(in.good());
-  const nlohmann::json j = nlohmann::json::parse(in);
-  return {matrix_from_json(j["A"]), matrix_from_json(j["E"]), matrix_from_json(j["F2"]),
-          matrix_from_json(j["Q"]), matrix_from_json(j["R"])};
-}
+using sdre::test::dq2_at;
+using sdre::test::PaperSdre;
+PaperSdre load_paper() { return sdre::test::load_paper_sdre(); }
 
 }  // namespace
 
@@ -167,8 +152,8 @@ TEST_CASE("the three Riccati backends agree over the paper's dq2 sweep (ipopt-lm
   double worst_lmi = 0.0, worst_newton = 0.0;
   for (int s = 0; s < samples; ++s) {
     const int k = static_cast<int>(std::lround(1999.0 * s / (samples - 1)));
-    const double dq2 = (-90.0 + 135.0 * k / 1999.0) * M_PI / 180.0;
-    const MatrixXd B = p.E + p.F2 * dq2;
+    const double dq2 = dq2_at(k);
+    const MatrixXd B = p.B(dq2);
     const sdre::RiccatiProblem problem{p.A, B, p.Q, p.R};
     const sdre::RiccatiResult rs = schur->solve(problem);
     REQUIRE(rs.ok());

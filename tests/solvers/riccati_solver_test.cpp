@@ -7,13 +7,15 @@
 #include <Eigen/Dense>
 #include <atomic>
 #include <catch2/catch.hpp>
-#include <random>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <limits>
 #include <new>
 #include <nlohmann/json.hpp>
+#include <random>
+
+#include "tests/support/paper_sdre.hpp"
 
 namespace {
 
@@ -58,30 +60,9 @@ namespace {
 using Eigen::MatrixXd;
 using sdre::RiccatiStatus;
 
-struct PaperSdre {
-  MatrixXd A, E, F2, Q, R;
-  MatrixXd B(double dq2) const { return E + F2 * dq2; }
-};
-
-MatrixXd matrix_from_json(const nlohmann::json& rows) {
-  MatrixXd m(rows.size(), rows.at(0).size());
-  for (std::size_t i = 0; i < rows.size(); ++i)
-    for (std::size_t j = 0; j < rows[i].size(); ++j) m(i, j) = rows[i][j].get<double>();
-  return m;
-}
-
-PaperSdre load_paper() {
-  std::ifstream in(std::string(SDRE_SOURCE_DIR) +
-                   "/data/benchmarks/nakayama2015-printed-sdre.json");
-  REQUIRE(in.good());
-  const nlohmann::json j = nlohmann::json::parse(in);
-  return {matrix_from_json(j["A"]), matrix_from_json(j["E"]), matrix_from_json(j["F2"]),
-          matrix_from_json(j["Q"]), matrix_from_json(j["R"])};
-}
-
-double dq2_at(int k, int samples = 2000) {
-  return (-90.0 + 135.0 * k / (samples - 1)) * M_PI / 180.0;
-}
+using sdre::test::dq2_at;
+using sdre::test::PaperSdre;
+PaperSdre load_paper() { return sdre::test::load_paper_sdre(); }
 
 void check_properties(const sdre::RiccatiResult& r, const MatrixXd& A, const MatrixXd& B,
                       const MatrixXd& R) {
