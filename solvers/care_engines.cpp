@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "solvers/detail/lapack.hpp"
+#include "solvers/detail/static_size.hpp"
 
 namespace sdre::detail {
 namespace {
@@ -236,20 +237,44 @@ NewtonOutcome NewtonCare::iterate(const PreparedCare& care, const RiccatiSetting
     lyapunov_ = LyapunovSolver(ls);
     lyapunov_.resize(n);
   }
-  const Eigen::MatrixXd& g = *care.G;
-  const Eigen::Ref<const Eigen::MatrixXd>& a = care.problem->A;
+  NewtonOutcome out;
+  with_static_size<2, 3, 4>(n, [&](auto size) {
+    out = iterate_sized<size()>(care, settings, x, max_steps, tolerance, require_small_step,
+                                first_step_lyapunov);
+  });
+  return out;
+}
+
+// The iteration, written once on views of the workspaces with the size kN fixed at compile time
+// when it is one of the small sizes (0: run-time size): the 4 x 4 products, norms and updates of
+// the SDRE loop are then unrolled instead of going through Eigen's dynamic-size dispatch.
+template <int kN>
+NewtonOutcome NewtonCare::iterate_sized(const PreparedCare& care, const RiccatiSettings& settings,
+                                        Eigen::MatrixXd& x_matrix, int max_steps, double tolerance,
+                                        bool require_small_step,
+                                        LyapunovSolver* first_step_lyapunov) {
+  constexpr int kSize = kN > 0 ? kN : Eigen::Dynamic;
+  using View = Eigen::Map<Eigen::Matrix<double, kSize, kSize>>;
+  using ConstView = Eigen::Map<const Eigen::Matrix<double, kSize, kSize>>;
+  const int n = care.n;
+  const ConstView g(care.G->data(), n, n);
+  const Eigen::Ref<const Eigen::MatrixXd>& a_ref = care.problem->A;
   const Eigen::Ref<const Eigen::MatrixXd>& q = care.problem->Q;
+  View x(x_matrix.data(), n, n), r(r_.data(), n, n), work(work_.data(), n, n);
+  View step(step_.data(), n, n), v(v_.data(), n, n), gn(gn_.data(), n, n);
+  View best(best_.data(), n, n), ac(ac_.data(), n, n);
   auto residual_of = [&](const Eigen::MatrixXd& xx) {
-    return care_residual(a, g, q, xx, r_, work_, care.norm_a, care.norm_g, care.norm_q);
+    return care_residual(a_ref, *care.G, q, xx, r_, work_, care.norm_a, care.norm_g, care.norm_q);
   };
+  auto norm1_of = [](const auto& m) { return m.cwiseAbs().colwise().sum().maxCoeff(); };
   LyapunovSolver* first = first_step_lyapunov;
   LyapunovSolver* last = &lyapunov_;
   NewtonOutcome out;
   out.rcond = std::numeric_limits<double>::quiet_NaN();
-  out.residual = residual_of(x);
+  out.residual = residual_of(x_matrix);
   double last_step = std::numeric_limits<double>::infinity();
   double chord_error = std::numeric_limits<double>::infinity();
-  auto symmetrise = [n](Eigen::MatrixXd& m) {
+  auto symmetrise = [n](View& m) {
     for (int j = 0; j < n; ++j)
       for (int i = 0; i < j; ++i) m(i, j) = m(j, i) = 0.5 * (m(i, j) + m(j, i));
   };
@@ -276,52 +301,81 @@ NewtonOutcome NewtonCare::iterate(const PreparedCare& care, const RiccatiSetting
       ls = first->resolve(r_, step_);
     } else {
       last = &lyapunov_;
-      ac_ = a;
-      ac_.noalias() -= g * x;
+      ac = ConstView(a_ref.data(), n, n);
+      ac.noalias() -= g * x;
       ls = lyapunov_.solve(ac_, r_, step_);
     }
     if (ls != LyapunovStatus::kSuccess) {
       out.status = RiccatiStatus::kNoConvergence;
       return out;
     }
-    gn_.noalias() = g * step_;
-    v_.noalias() = step_ * gn_;
-    const double alpha = r_.squaredNorm();
-    const double beta = (r_.array() * v_.array()).sum();
-    const double gamma = v_.squaredNorm();
+    gn.noalias() = g * step;
+    v.noalias() = step * gn;
+    const double alpha = r.squaredNorm();
+    const double beta = (r.array() * v.array()).sum();
+    const double gamma = v.squaredNorm();
     const double t = exact_line_search(alpha, beta, gamma);
-    best_ = x;
-    x.noalias() += t * step_;
+    best = x;
+    x.noalias() += t * step;
     symmetrise(x);
     ++out.iterations;
-    const double x_size = x.cwiseAbs().colwise().sum().maxCoeff();
-    const double step_size = std::abs(t) * step_.cwiseAbs().colwise().sum().maxCoeff();
+    const double x_size = norm1_of(x);
+    const double step_size = std::abs(t) * norm1_of(step);
     const double step_relative = x_size > 0.0 ? step_size / x_size : step_size;
     if (require_small_step) {
-      // The next Newton step, predicted with this step's operator L(Y) = Ac^T Y + Y Ac:
-      // R(X + tN) = (1 - t) R(X) - t^2 N G N, so N' ~ (1 - t) N + t^2 L^{-1}(N G N). It is the
-      // error of the new X to second order. Adding it (a chord step: the operator is off by
-      // O(||tN||)) leaves O(||tN|| ||N'|| + ||N'||^2), estimated relative to ||X|| as chord_error.
-      gn_ = -v_;
-      if (last->resolve(gn_, work_) == LyapunovStatus::kSuccess) {
-        work_ *= t * t;
-        work_ += (1.0 - t) * step_;
-        const double size = work_.cwiseAbs().colwise().sum().maxCoeff();
+      // Chord steps: further corrections with this step's Lyapunov operator L(Y) = Ac^T Y + Y Ac,
+      // already factorised, so each is one triangular solve and no factorisation. The first
+      // needs no residual evaluation: R(X + tN) = (1 - t) R(X) - t^2 N G N, so its correction
+      // is C = (1 - t) N + t^2 L^{-1}(N G N); it is the error of the new X to second order.
+      // The operator is off by O(||tN||), so the chord iteration contracts linearly, by about
+      // rho = ||C_k|| / ||C_{k-1}|| per step (3e-4 to 6e-4 on the paper's sweep), and the error
+      // left after C_k is about rho / (1 - rho) ||C_k||, estimated as chord_error (for C_1,
+      // whose predecessor is a Newton step, ||tN|| ||C_1|| + ||C_1||^2). A poor contraction
+      // (rho > kMaxChordRate) hands back to a Newton step with a fresh operator.
+      constexpr double kMaxChordRate = 0.1;
+      constexpr int kMaxChordSteps = 3;
+      gn = -v;
+      bool have_correction = last->resolve(gn_, work_) == LyapunovStatus::kSuccess;
+      if (have_correction) work = t * t * work + (1.0 - t) * step;
+      double previous_size = step_relative;
+      bool residual_current = false;
+      for (int chord = 0; have_correction && chord < kMaxChordSteps; ++chord) {
+        const double size = norm1_of(work);
         const double predicted = x_size > 0.0 ? size / x_size : size;
-        chord_error = predicted * std::max(step_relative, predicted);
-        if (chord_error <= settings.predicted_error_tolerance) {
-          x += work_;
-          symmetrise(x);
+        const double rate = previous_size > 0.0 ? predicted / previous_size : 0.0;
+        chord_error = chord == 0 ? predicted * std::max(step_relative, predicted)
+                                 : predicted * rate / std::max(1.0 - rate, 0.5);
+        if (chord_error > settings.predicted_error_tolerance && rate > kMaxChordRate) break;
+        best = x;
+        x += work;
+        symmetrise(x);
+        ++out.iterations;  // iterations count the corrections applied, Newton and chord
+        const double previous = out.residual;
+        out.residual = residual_of(x_matrix);
+        residual_current = true;
+        if (!(out.residual <= previous)) {
+          // At rounding level: the correction made it worse; keep the better iterate.
+          x = best;
+          out.residual = residual_of(x_matrix);
+          return done(out.residual <= tolerance);
         }
+        if (out.residual <= tolerance && chord_error <= settings.predicted_error_tolerance)
+          return done(true);
+        previous_size = predicted;
+        have_correction = last->resolve(r_, work_) == LyapunovStatus::kSuccess;
+      }
+      if (residual_current) {
+        last_step = step_relative;
+        continue;  // a Newton step with a fresh operator from here
       }
     }
     const double previous = out.residual;
-    out.residual = residual_of(x);
+    out.residual = residual_of(x_matrix);
     if (!(out.residual < previous)) {
       // No progress (rounding level): keep the better iterate.
       if (!(out.residual <= previous)) {
-        x = best_;
-        out.residual = residual_of(x);
+        x = best;
+        out.residual = residual_of(x_matrix);
       }
       return done(out.residual <= tolerance);
     }

@@ -55,9 +55,13 @@ struct NewtonOutcome {
 // minimising ||R(X + t N)||_F on [0, 2], where R(X + tN) = (1 - t) R(X) - t^2 N G N.
 // first_step_lyapunov, if given, is already factorised for A - G X of the X passed in (the warm
 // start's Hurwitz test did it) and makes the first step a triangular solve.
+// With require_small_step (a warm start), each Newton step is followed by up to three chord
+// steps with its factorised operator while they contract fast (see
+// RiccatiSettings::predicted_error_tolerance).
 // Stops when the normalised residual <= tolerance (with require_small_step: and the last relative
-// step <= settings.step_acceptance, at least one step taken), the step is at rounding level, the
-// residual stops decreasing (keeping the best X), or after max_steps steps.
+// step <= settings.step_acceptance or the estimated error after a chord step <=
+// settings.predicted_error_tolerance, at least one step taken), the step is at rounding level,
+// the residual stops decreasing (keeping the best X), or after max_steps corrections.
 class NewtonCare {
  public:
   NewtonOutcome iterate(const PreparedCare& care, const RiccatiSettings& settings,
@@ -66,6 +70,10 @@ class NewtonCare {
                         LyapunovSolver* first_step_lyapunov = nullptr);
 
  private:
+  template <int kN>
+  NewtonOutcome iterate_sized(const PreparedCare& care, const RiccatiSettings& settings,
+                              Eigen::MatrixXd& x_matrix, int max_steps, double tolerance,
+                              bool require_small_step, LyapunovSolver* first_step_lyapunov);
   void resize(int n);
   int n_ = -1;
   Eigen::MatrixXd r_, work_, ac_, step_, v_, gn_, best_;

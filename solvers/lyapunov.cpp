@@ -35,6 +35,22 @@ void assemble_kronecker(const Eigen::Ref<const Eigen::MatrixXd>& ac,
   }
 }
 
+// The symmetric unknowns of Y in and out of the Kronecker vector (index sym_index(i, j)).
+template <int kN>
+void pack_symmetric(const Eigen::Ref<const Eigen::MatrixXd>& w, double* v, int runtime_n) {
+  const int n = kN > 0 ? kN : runtime_n;
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i <= j; ++i) v[sym_index(i, j)] = -w(i, j);
+}
+
+template <int kN>
+void unpack_symmetric(const double* v, Eigen::MatrixXd& y, int runtime_n) {
+  const int n = kN > 0 ? kN : runtime_n;
+  double* out = y.data();
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i <= j; ++i) out[i + j * n] = out[j + i * n] = v[sym_index(i, j)];
+}
+
 }  // namespace
 
 void LyapunovSolver::resize(int n) {
@@ -127,12 +143,12 @@ LyapunovStatus LyapunovSolver::resolve(const Eigen::Ref<const Eigen::MatrixXd>& 
                                        Eigen::MatrixXd& y) {
   if (!last_kronecker_) return solve_factorized(w, y);
   const int n = n_;
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i <= j; ++i) rhs_(sym_index(i, j), 0) = -w(i, j);
-  lu_.solve(rhs_);
   y.resize(n, n);
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i <= j; ++i) y(i, j) = y(j, i) = rhs_(sym_index(i, j), 0);
+  detail::with_static_size<2, 3, 4>(n, [&](auto size) {
+    pack_symmetric<size()>(w, rhs_.data(), n);
+    lu_.solve(rhs_);
+    unpack_symmetric<size()>(rhs_.data(), y, n);
+  });
   return y.allFinite() ? LyapunovStatus::kSuccess : LyapunovStatus::kSingular;
 }
 
@@ -153,8 +169,8 @@ LyapunovStatus LyapunovSolver::solve_kronecker(const Eigen::Ref<const Eigen::Mat
   }
   lu_.solve(rhs_);
   y.resize(n, n);
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i <= j; ++i) y(i, j) = y(j, i) = rhs_(sym_index(i, j), 0);
+  detail::with_static_size<2, 3, 4>(
+      n, [&](auto size) { unpack_symmetric<size()>(rhs_.data(), y, n); });
   if (!y.allFinite()) return LyapunovStatus::kSingular;
   return LyapunovStatus::kSuccess;
 }

@@ -1,5 +1,6 @@
 #include "solvers/riccati_solver.hpp"
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -60,28 +61,33 @@ std::string shape(const Eigen::Ref<const Eigen::MatrixXd>& m) {
 }
 
 // R(X) = A^T X + X A - X G X + Q for symmetric X (A^T X = (X A)^T), with ||R(X)||_1 and ||X||_1.
+// On raw column-major arrays (leading dimensions lda.., a local product buffer when the size is
+// static) so that the compiler sees no aliasing and unrolls the fixed sizes. The summation order
+// (each product entry summed over k in order, X G X summed before it is subtracted) is part of
+// the result: the Schur backend's refinement decision on CAREX 2.4 depends on its last bits.
 template <int kN>
-void care_residual_kernel(const Eigen::Ref<const Eigen::MatrixXd>& a,
-                          const Eigen::Ref<const Eigen::MatrixXd>& g,
-                          const Eigen::Ref<const Eigen::MatrixXd>& q,
-                          const Eigen::Ref<const Eigen::MatrixXd>& x, Eigen::MatrixXd& residual,
-                          Eigen::MatrixXd& work, int runtime_n, double& norm_residual,
-                          double& norm_x) {
+void care_residual_kernel(const double* a, Eigen::Index lda, const double* g, Eigen::Index ldg,
+                          const double* q, Eigen::Index ldq, const double* x, Eigen::Index ldx,
+                          double* residual, double* work_buffer, int runtime_n,
+                          double& norm_residual, double& norm_x) {
   const int n = kN > 0 ? kN : runtime_n;
+  std::array<double, (kN > 0 ? kN * kN : 1)> local{};
+  double* work = kN > 0 ? local.data() : work_buffer;
   for (int j = 0; j < n; ++j) {  // work = X A
-    for (int i = 0; i < n; ++i) work(i, j) = 0.0;
+    for (int i = 0; i < n; ++i) work[i + j * n] = 0.0;
     for (int k = 0; k < n; ++k) {
-      const double akj = a(k, j);
-      for (int i = 0; i < n; ++i) work(i, j) += x(i, k) * akj;
+      const double akj = a[k + j * lda];
+      for (int i = 0; i < n; ++i) work[i + j * n] += x[i + k * ldx] * akj;
     }
   }
   for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i) residual(i, j) = work(i, j) + work(j, i) + q(i, j);
+    for (int i = 0; i < n; ++i)
+      residual[i + j * n] = work[i + j * n] + work[j + i * n] + q[i + j * ldq];
   for (int j = 0; j < n; ++j) {  // work = G X
-    for (int i = 0; i < n; ++i) work(i, j) = 0.0;
+    for (int i = 0; i < n; ++i) work[i + j * n] = 0.0;
     for (int k = 0; k < n; ++k) {
-      const double xkj = x(k, j);
-      for (int i = 0; i < n; ++i) work(i, j) += g(i, k) * xkj;
+      const double xkj = x[k + j * ldx];
+      for (int i = 0; i < n; ++i) work[i + j * n] += g[i + k * ldg] * xkj;
     }
   }
   norm_residual = norm_x = 0.0;
@@ -89,12 +95,12 @@ void care_residual_kernel(const Eigen::Ref<const Eigen::MatrixXd>& a,
     double column_r = 0.0, column_x = 0.0;
     for (int i = 0; i < n; ++i) {
       double xgx = 0.0;
-      for (int k = 0; k < n; ++k) xgx += x(i, k) * work(k, j);
-      residual(i, j) -= xgx;
+      for (int k = 0; k < n; ++k) xgx += x[i + k * ldx] * work[k + j * n];
+      residual[i + j * n] -= xgx;
     }
     for (int i = 0; i < n; ++i) {
-      column_r += std::abs(residual(i, j));
-      column_x += std::abs(x(i, j));
+      column_r += std::abs(residual[i + j * n]);
+      column_x += std::abs(x[i + j * ldx]);
     }
     norm_residual = std::max(norm_residual, column_r);
     norm_x = std::max(norm_x, column_x);
@@ -156,7 +162,9 @@ double care_residual(const Eigen::Ref<const Eigen::MatrixXd>& a,
   work.resize(n, n);
   double numerator = 0.0, nx = 0.0;
   detail::with_static_size<2, 4, 6>(n, [&](auto size) {
-    care_residual_kernel<size()>(a, g, q, x, residual, work, n, numerator, nx);
+    care_residual_kernel<size()>(a.data(), a.outerStride(), g.data(), g.outerStride(), q.data(),
+                                 q.outerStride(), x.data(), x.outerStride(), residual.data(),
+                                 work.data(), n, numerator, nx);
   });
   const double denominator = norm_q + 2.0 * norm_a * nx + nx * nx * norm_g;
   if (denominator == 0.0) return numerator == 0.0 ? 0.0 : std::numeric_limits<double>::infinity();

@@ -55,11 +55,13 @@ struct RiccatiSettings {
   // quadratic convergence then leaves an error of about (step)^2 times a problem constant.
   double step_acceptance = 1e-7;
   // Newton-Kleinman from a warm start: also converged when the residual is below
-  // residual_tolerance and the estimated relative error after a chord step is at most this. The
-  // next Newton step N' is predicted with the last step's Lyapunov operator (one extra triangular
-  // solve); it is the error of the new X to second order. Adding it leaves
-  // O(||tN|| ||N'|| + ||N'||^2), the estimate; N' is added when the estimate passes. From the
-  // previous sample of the paper's sweep this converges in 2 steps to 5e-14 of the Schur solution.
+  // residual_tolerance and the estimated relative error after a chord step is at most this.
+  // After each Newton step, up to three chord steps reuse its factorised Lyapunov operator (one
+  // triangular solve each, no factorisation); they contract linearly at a rate rho measured from
+  // successive corrections, and the error left after a correction C is estimated as
+  // rho / (1 - rho) ||C|| relative to ||X||. On the paper's sweep a warm start from the previous
+  // sample takes one Newton step and three chord steps (rho about 6e-4) and stays within 9e-14
+  // of the Schur solution (tests/solvers/riccati_solver_test.cpp, "backends agree").
   double predicted_error_tolerance = 1e-13;
   // Newton-Kleinman: iteration limit (a warm start from the previous sample needs 1-3).
   int max_iterations = 50;
@@ -123,7 +125,7 @@ struct RiccatiResult {
   Eigen::VectorXcd closed_loop_eigenvalues;  // of A - B K (empty if not computed)
   // ||R(X)||_1 / (||Q||_1 + 2 ||A||_1 ||X||_1 + ||X||_1^2 ||G||_1), R(X) the CARE residual.
   double residual = 0.0;
-  int iterations = 0;    // Newton steps (Schur: refinement steps)
+  int iterations = 0;    // corrections applied: Newton and chord steps (Schur: refinement steps)
   double rcond = 0.0;    // of the final linear solve (Schur: U11; Newton: Kronecker system)
   double seconds = 0.0;  // wall time of solve(), validation included
   RiccatiStatus status = RiccatiStatus::kSuccess;

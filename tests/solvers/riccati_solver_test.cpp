@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 #include <random>
 
+#include "core/controller.hpp"
 #include "tests/support/paper_sdre.hpp"
 
 namespace {
@@ -148,23 +149,26 @@ TEST_CASE("every backend solves the paper's SDRE with a stabilising, symmetric P
 TEST_CASE("backends agree to 1e-10 relative over the paper's dq2 sweep, Newton-Kleinman warm") {
   const PaperSdre p = load_paper();
   auto schur = sdre::make_riccati_solver("schur");
-  auto newton = sdre::make_riccati_solver("newton-kleinman");
-  sdre::RiccatiResult rs, rn;
-  MatrixXd previous;
-  double worst = 0.0;
-  int warm = 0;
-  for (int k = 0; k < 2000; ++k) {
-    const MatrixXd B = p.B(dq2_at(k));
-    schur->solve({p.A, B, p.Q, p.R}, nullptr, rs);
-    newton->solve({p.A, B, p.Q, p.R}, k == 0 ? nullptr : &previous, rn);
-    REQUIRE(rs.ok());
-    REQUIRE(rn.ok());
-    warm += rn.warm_started ? 1 : 0;
-    previous = rn.X;
-    worst = std::max(worst, (rs.X - rn.X).norm() / rs.X.norm());
+  // Defaults, and the SDRE loop's settings (no eigenvalues, no rcond), which take the same steps.
+  for (const auto& settings : {sdre::RiccatiSettings{}, sdre::sdre_loop_riccati_settings()}) {
+    auto newton = sdre::make_riccati_solver("newton-kleinman", settings);
+    sdre::RiccatiResult rs, rn;
+    MatrixXd previous;
+    double worst = 0.0;
+    int warm = 0;
+    for (int k = 0; k < 2000; ++k) {
+      const MatrixXd B = p.B(dq2_at(k));
+      schur->solve({p.A, B, p.Q, p.R}, nullptr, rs);
+      newton->solve({p.A, B, p.Q, p.R}, k == 0 ? nullptr : &previous, rn);
+      REQUIRE(rs.ok());
+      REQUIRE(rn.ok());
+      warm += rn.warm_started ? 1 : 0;
+      previous = rn.X;
+      worst = std::max(worst, (rs.X - rn.X).norm() / rs.X.norm());
+    }
+    CHECK(warm == 1999);
+    CHECK(worst <= 1e-10);
   }
-  CHECK(warm == 1999);
-  CHECK(worst <= 1e-10);
 }
 
 TEST_CASE("closed-form CAREs, also in badly scaled state coordinates, to a small forward error") {
