@@ -5,6 +5,7 @@
 #include <limits>
 #include <sstream>
 
+#include "solvers/detail/balance.hpp"
 #include "solvers/detail/lapack.hpp"
 #include "solvers/detail/static_size.hpp"
 
@@ -34,9 +35,7 @@ bool symplectic_balancing(const Eigen::Ref<const Eigen::MatrixXd>& a,
   m.bottomLeftCorner(n, n) = q.cwiseAbs();
   m.bottomRightCorner(n, n) = a.transpose().cwiseAbs();
   m.diagonal().setZero();
-  int ilo = 0, ihi = 0, info = 0;
-  dgebal_("S", &n2, m.data(), &n2, &ilo, &ihi, sca.data(), &info, 1);
-  if (info != 0) return false;
+  if (!balance_scaling(m, sca)) return false;  // dgebal's loop (JOB = 'S'), without its overhead
   for (int i = 0; i < n; ++i) {
     const double e = std::round(0.5 * (std::log2(sca(n + i)) - std::log2(sca(i))));
     d(i) = std::exp2(e);

@@ -16,7 +16,7 @@ namespace sdre::detail {
 // Symplectic diagonal balancing of H = [A, -G; -Q, -A^T] by powers of 2 (SciPy's balanced=True,
 // after Benner): d such that, with D1 = diag(d), the similarity diag(D1, D1^{-1}) balances |H|,
 // i.e. A~ = D1 A D1^{-1}, G~ = D1 G D1, Q~ = D1^{-1} Q D1^{-1} and X = D1 X~ D1. Returns false
-// (d = 1) if LAPACK's dgebal fails. m (2n x 2n) and sca (2n) are workspace, resized as needed.
+// (d = 1) if the balancing meets a NaN. m (2n x 2n) and sca (2n) are workspace, resized as needed.
 bool symplectic_balancing(const Eigen::Ref<const Eigen::MatrixXd>& a,
                           const Eigen::Ref<const Eigen::MatrixXd>& g,
                           const Eigen::Ref<const Eigen::MatrixXd>& q, Eigen::MatrixXd& m,

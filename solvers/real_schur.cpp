@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "solvers/detail/lapack.hpp"
+#include "solvers/detail/standard_2x2.hpp"
 
 namespace sdre {
 
@@ -98,7 +99,7 @@ void RealSchur::hessenberg(bool compute_u) {
 }
 
 // Francis double-shift QR on the Hessenberg matrix (EISPACK hqr2, Schur part), with the 2x2
-// blocks standardised by dlanv2 as LAPACK dlahqr does.
+// blocks standardised as LAPACK dlahqr does (dlanv2, in detail/standard_2x2).
 bool RealSchur::francis_qr(bool compute_u) {
   const int nn = n_;
   const int ld = n_;
@@ -137,8 +138,8 @@ bool RealSchur::francis_qr(bool compute_u) {
       H(n - 1, n - 1) += exshift;
       if (n - 1 > 0) H(n - 1, n - 2) = 0.0;
       double cs = 0, sn = 0;
-      dlanv2_(&H(n - 1, n - 1), &H(n - 1, n), &H(n, n - 1), &H(n, n), &wr_(n - 1), &wi_(n - 1),
-              &wr_(n), &wi_(n), &cs, &sn);
+      detail::standardise_2x2(H(n - 1, n - 1), H(n - 1, n), H(n, n - 1), H(n, n), wr_(n - 1),
+                              wi_(n - 1), wr_(n), wi_(n), cs, sn);
       const int first_col = compute_u ? n + 1 : nn;  // eigenvalues only: no off-block updates
       for (int j = first_col; j < nn; ++j) {
         const double a = H(n - 1, j), b = H(n, j);

@@ -7,8 +7,9 @@
 // them standardised) and, for the 4..8-sized matrices of an SDRE loop, spends most of its time in
 // expression overhead. The kernel here is the Householder Hessenberg reduction followed by the
 // Francis double-shift QR iteration (Wilkinson & Reinsch, EISPACK orthes/hqr2) on raw column-major
-// storage, with LAPACK's dlanv2 for the 2x2 blocks. Eigenvalues-only calls restrict the updates to
-// the active window and skip U. After the first call for a given size nothing is allocated.
+// storage, with LAPACK's dlanv2 (ported) for the 2x2 blocks. Eigenvalues-only calls restrict the
+// updates to the active window and skip U. After the first call for a given size nothing is
+// allocated.
 #include <Eigen/Core>
 #include <vector>
 
