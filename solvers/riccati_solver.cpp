@@ -3,6 +3,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -13,9 +14,16 @@
 namespace sdre {
 namespace {
 
+// Plain loops over the columns: at the 4 x 4 of an SDRE loop Eigen's dynamic-size reductions
+// cost more in dispatch than in arithmetic.
 double norm1(const Eigen::Ref<const Eigen::MatrixXd>& m) {
   double best = 0.0;
-  for (Eigen::Index j = 0; j < m.cols(); ++j) best = std::max(best, m.col(j).cwiseAbs().sum());
+  for (Eigen::Index j = 0; j < m.cols(); ++j) {
+    const double* column = m.data() + j * m.outerStride();
+    double sum = 0.0;
+    for (Eigen::Index i = 0; i < m.rows(); ++i) sum += std::abs(column[i]);
+    best = std::max(best, sum);
+  }
   return best;
 }
 
@@ -230,11 +238,16 @@ void RiccatiSolver::solve(const RiccatiProblem& problem, const Eigen::MatrixXd* 
 }
 
 namespace {
+// Bit for bit: a validated (finite) matrix never matches one with a NaN; -0 and +0 differ, which
+// only costs a re-validation.
 bool same(const Eigen::Ref<const Eigen::MatrixXd>& x, const Eigen::MatrixXd& seen) {
   if (x.rows() != seen.rows() || x.cols() != seen.cols()) return false;
-  for (Eigen::Index j = 0; j < x.cols(); ++j)
-    for (Eigen::Index i = 0; i < x.rows(); ++i)
-      if (!(x(i, j) == seen(i, j))) return false;
+  const auto column_bytes = static_cast<std::size_t>(x.rows()) * sizeof(double);
+  for (Eigen::Index j = 0; j < x.cols(); ++j) {
+    if (std::memcmp(x.data() + j * x.outerStride(), seen.data() + j * seen.rows(), column_bytes) !=
+        0)
+      return false;
+  }
   return true;
 }
 }  // namespace
