@@ -4,7 +4,9 @@ to end through `sdre run` (process start, YAML, loop, CSV and JSON out; no repor
 same loop in Python (benchmarks/python_sdre_loop.py: SciPy's CARE at every sample, solve_ivp RK45
 per interval). Both are timed in this one script, alternating, so they see the same machine load.
 Prints the medians, the ratios and sdre's per-sample cost split, for the plant integrated by CVODE
-(the default) and by the exact zero-order-hold step (`plant: {integrator: exact}`).
+(the default) and by the exact zero-order-hold step (`plant: {integrator: exact}`); also the sample
+loops alone (each program's own loop timer) and `sdre --version` (the process start and dynamic
+loading that every run pays).
 
 usage: compare_python_loop.py [BUILD_DIR] [--repeats N]     (make bench-loop)
 """
@@ -37,26 +39,42 @@ with tempfile.TemporaryDirectory() as work:
 
     def timed(command):
         start = time.perf_counter()
-        subprocess.run(command, check=True, capture_output=True)
-        return time.perf_counter() - start
+        out = subprocess.run(command, check=True, capture_output=True, text=True).stdout
+        return time.perf_counter() - start, out
 
-    cpp, exact, py = [], [], []
+    def sdre_run(name):
+        seconds, _ = timed([sdre, "run", str(work / f"{name}.yaml"), "--out", str(work / name),
+                            "--force", "--no-report", "--quiet"])
+        timing = json.loads((work / name / "summary.json").read_text())["controllers"][0]["timing"]
+        return seconds, timing["total_s"], timing["per_sample_us"]
+
+    runs = {"sdre": [], "exact": []}
+    py, py_loop = [], []
     for _ in range(a.repeats):
-        cpp.append(timed([sdre, "run", str(work / "sdre.yaml"), "--out", str(work / "run"), "--force",
-                          "--no-report", "--quiet"]))
-        exact.append(timed([sdre, "run", str(work / "exact.yaml"), "--out", str(work / "exact"), "--force",
-                            "--no-report", "--quiet"]))
-        py.append(timed(["/usr/bin/python3", str(root / "benchmarks/python_sdre_loop.py"),
-                         str(work / "model.json")]))
-    summary = json.loads((work / "run/summary.json").read_text())
-    summary_exact = json.loads((work / "exact/summary.json").read_text())
+        for name in runs:
+            runs[name].append(sdre_run(name))
+        seconds, out = timed(["/usr/bin/python3", str(root / "benchmarks/python_sdre_loop.py"),
+                              str(work / "model.json")])
+        py.append(seconds)
+        py_loop.append(json.loads(out)["seconds"])
+
+    def report(name):
+        end_to_end = statistics.median(r[0] for r in runs[name])
+        loop = statistics.median(r[1] for r in runs[name])
+        return {"sdre_run_seconds_median": end_to_end,
+                "speedup_of_medians": statistics.median(py) / end_to_end,
+                # The sample loop alone (summary.json timing.total_s), against the Python loop's
+                # own timer (no interpreter start, no imports): what the fixed costs hide.
+                "loop_seconds_median": loop,
+                "loop_speedup_of_medians": statistics.median(py_loop) / loop,
+                "per_sample_us_last_run": runs[name][-1][2]}
+
     print(json.dumps({
         "repeats": a.repeats,
         "python_scipy_seconds_median": statistics.median(py),
-        "cvode": {"sdre_run_seconds_median": statistics.median(cpp),
-                  "speedup_of_medians": statistics.median(py) / statistics.median(cpp),
-                  "per_sample_us_last_run": summary["controllers"][0]["timing"]["per_sample_us"]},
-        "exact_hold": {"sdre_run_seconds_median": statistics.median(exact),
-                       "speedup_of_medians": statistics.median(py) / statistics.median(exact),
-                       "per_sample_us_last_run": summary_exact["controllers"][0]["timing"]["per_sample_us"]},
+        "python_loop_seconds_median": statistics.median(py_loop),
+        "sdre_version_seconds_median": statistics.median(
+            timed([sdre, "--version"])[0] for _ in range(a.repeats)),
+        "cvode": report("sdre"),
+        "exact_hold": report("exact"),
     }, indent=2))
