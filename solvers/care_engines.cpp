@@ -225,7 +225,8 @@ void NewtonCare::resize(int n) {
 
 NewtonOutcome NewtonCare::iterate(const PreparedCare& care, const RiccatiSettings& settings,
                                   Eigen::MatrixXd& x, int max_steps, double tolerance,
-                                  bool require_small_step, LyapunovSolver* first_step_lyapunov) {
+                                  bool require_small_step, LyapunovSolver* first_step_lyapunov,
+                                  bool first_step_lyapunov_reused) {
   const int n = care.n;
   resize(n);
   if (lyapunov_.settings().kronecker_max_n != settings.kronecker_max_n ||
@@ -239,7 +240,7 @@ NewtonOutcome NewtonCare::iterate(const PreparedCare& care, const RiccatiSetting
   NewtonOutcome out;
   with_static_size<2, 3, 4>(n, [&](auto size) {
     out = iterate_sized<size()>(care, settings, x, max_steps, tolerance, require_small_step,
-                                first_step_lyapunov);
+                                first_step_lyapunov, first_step_lyapunov_reused);
   });
   return out;
 }
@@ -251,7 +252,8 @@ template <int kN>
 NewtonOutcome NewtonCare::iterate_sized(const PreparedCare& care, const RiccatiSettings& settings,
                                         Eigen::MatrixXd& x_matrix, int max_steps, double tolerance,
                                         bool require_small_step,
-                                        LyapunovSolver* first_step_lyapunov) {
+                                        LyapunovSolver* first_step_lyapunov,
+                                        bool first_step_lyapunov_reused) {
   constexpr int kSize = kN > 0 ? kN : Eigen::Dynamic;
   using View = Eigen::Map<Eigen::Matrix<double, kSize, kSize>>;
   using ConstView = Eigen::Map<const Eigen::Matrix<double, kSize, kSize>>;
@@ -287,6 +289,66 @@ NewtonOutcome NewtonCare::iterate_sized(const PreparedCare& care, const RiccatiS
     }
     return out;
   };
+  // Chord steps: corrections X <- X + C with an already factorised Lyapunov operator
+  // L(Y) = Ac^T Y + Y Ac, each one triangular solve of L(C) = -R(X) and no factorisation. The
+  // operator is off by O(||X - X_op||), so the chord iteration contracts linearly, by about
+  // rho = ||C_k|| / ||C_{k-1}|| per step (3e-4 to 6e-4 after a Newton step on the paper's
+  // sweep), and the error left after C_k is about rho / (1 - rho) ||C_k||: chord_error, relative
+  // to ||X||. After a Newton step of relative size s, C_1 needs no residual evaluation,
+  // R(X + tN) = (1 - t) R(X) - t^2 N G N gives C_1 = (1 - t) N + t^2 L^{-1}(N G N), the error of
+  // the new X to second order, and its error estimate is ||C_1|| (s + ||C_1||). work holds C_1 on
+  // entry; previous_size is the relative size of the correction before it (NaN: none).
+  enum class ChordEnd { kConverged, kWorse, kSlow };
+  constexpr double kMaxChordRate = 0.1;
+  auto chord_steps = [&](double previous_size, double newton_step, int max_chords) {
+    for (int chord = 0; chord < max_chords && out.iterations < max_steps; ++chord) {
+      const double x_size = norm1_of(x);
+      const double size = norm1_of(work);
+      const double predicted = x_size > 0.0 ? size / x_size : size;
+      double rate = std::numeric_limits<double>::quiet_NaN();
+      if (std::isnan(previous_size)) {
+        chord_error = std::numeric_limits<double>::infinity();
+      } else {
+        rate = previous_size > 0.0 ? predicted / previous_size : 0.0;
+        chord_error = (chord == 0 && !std::isnan(newton_step))
+                          ? predicted * std::max(newton_step, predicted)
+                          : predicted * rate / std::max(1.0 - rate, 0.5);
+        if (chord_error > settings.predicted_error_tolerance && rate > kMaxChordRate)
+          return ChordEnd::kSlow;
+        if (chord > 0 || std::isnan(newton_step)) out.chord_rate = std::max(out.chord_rate, rate);
+      }
+      best = x;
+      x += work;
+      symmetrise(x);
+      ++out.iterations;  // iterations count the corrections applied, Newton and chord
+      const double previous = out.residual;
+      out.residual = residual_of(x_matrix);
+      if (!(out.residual <= previous)) {
+        x = best;  // the correction made it worse: keep the better iterate
+        out.residual = residual_of(x_matrix);
+        return ChordEnd::kWorse;
+      }
+      if (out.residual <= tolerance && chord_error <= settings.predicted_error_tolerance)
+        return ChordEnd::kConverged;
+      previous_size = predicted;
+      if (last->resolve(r_, work_) != LyapunovStatus::kSuccess) return ChordEnd::kSlow;
+    }
+    return ChordEnd::kSlow;
+  };
+  bool first_is_exact = first != nullptr;
+  if (require_small_step && first != nullptr && first_step_lyapunov_reused) {
+    // A reused operator: chord steps from the warm start; a fresh Newton step if they falter.
+    first_is_exact = false;
+    last = first;
+    constexpr int kMaxReusedChordSteps = 6;
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    if (first->resolve(r_, work_) == LyapunovStatus::kSuccess) {
+      const ChordEnd end = chord_steps(nan, nan, kMaxReusedChordSteps);
+      if (end == ChordEnd::kConverged) return done(true);
+    }
+    out.chord_rate = std::numeric_limits<double>::infinity();  // the next solve refactorises
+    chord_error = std::numeric_limits<double>::infinity();
+  }
   for (;;) {
     if (out.residual <= tolerance &&
         (!require_small_step || last_step <= settings.step_acceptance ||
@@ -295,7 +357,7 @@ NewtonOutcome NewtonCare::iterate_sized(const PreparedCare& care, const RiccatiS
     }
     if (out.iterations >= max_steps) return done(false);
     LyapunovStatus ls;
-    if (out.iterations == 0 && first != nullptr) {
+    if (out.iterations == 0 && first_is_exact) {
       last = first;
       ls = first->resolve(r_, step_);
     } else {
@@ -322,57 +384,31 @@ NewtonOutcome NewtonCare::iterate_sized(const PreparedCare& care, const RiccatiS
     const double step_size = std::abs(t) * norm1_of(step);
     const double step_relative = x_size > 0.0 ? step_size / x_size : step_size;
     if (require_small_step) {
-      // Chord steps: further corrections with this step's Lyapunov operator L(Y) = Ac^T Y + Y Ac,
-      // already factorised, so each is one triangular solve and no factorisation. The first
-      // needs no residual evaluation: R(X + tN) = (1 - t) R(X) - t^2 N G N, so its correction
-      // is C = (1 - t) N + t^2 L^{-1}(N G N); it is the error of the new X to second order.
-      // The operator is off by O(||tN||), so the chord iteration contracts linearly, by about
-      // rho = ||C_k|| / ||C_{k-1}|| per step (3e-4 to 6e-4 on the paper's sweep), and the error
-      // left after C_k is about rho / (1 - rho) ||C_k||, estimated as chord_error (for C_1,
-      // whose predecessor is a Newton step, ||tN|| ||C_1|| + ||C_1||^2). A poor contraction
-      // (rho > kMaxChordRate) hands back to a Newton step with a fresh operator.
-      constexpr double kMaxChordRate = 0.1;
       constexpr int kMaxChordSteps = 3;
       gn = -v;
-      bool have_correction = last->resolve(gn_, work_) == LyapunovStatus::kSuccess;
-      if (have_correction) work = t * t * work + (1.0 - t) * step;
-      double previous_size = step_relative;
-      bool residual_current = false;
-      for (int chord = 0; have_correction && chord < kMaxChordSteps; ++chord) {
-        const double size = norm1_of(work);
-        const double predicted = x_size > 0.0 ? size / x_size : size;
-        const double rate = previous_size > 0.0 ? predicted / previous_size : 0.0;
-        chord_error = chord == 0 ? predicted * std::max(step_relative, predicted)
-                                 : predicted * rate / std::max(1.0 - rate, 0.5);
-        if (chord_error > settings.predicted_error_tolerance && rate > kMaxChordRate) break;
-        best = x;
-        x += work;
-        symmetrise(x);
-        ++out.iterations;  // iterations count the corrections applied, Newton and chord
-        const double previous = out.residual;
-        out.residual = residual_of(x_matrix);
-        residual_current = true;
-        if (!(out.residual <= previous)) {
-          // At rounding level: the correction made it worse; keep the better iterate.
-          x = best;
-          out.residual = residual_of(x_matrix);
-          return done(out.residual <= tolerance);
+      if (last->resolve(gn_, work_) == LyapunovStatus::kSuccess) {
+        work = t * t * work + (1.0 - t) * step;
+        const int applied = out.iterations;
+        const ChordEnd end = chord_steps(step_relative, step_relative, kMaxChordSteps);
+        if (end == ChordEnd::kConverged) return done(true);
+        // A chord step that raised the residual was undone. Near the solution that is rounding
+        // level; far from it (a warm start from a distant sample), a Newton step follows.
+        if (end == ChordEnd::kWorse && out.residual <= tolerance) return done(true);
+        if (out.iterations > applied || end == ChordEnd::kWorse) {
+          // The residual of x is current; a Newton step with a fresh operator from here.
+          last_step = step_relative;
+          continue;
         }
-        if (out.residual <= tolerance && chord_error <= settings.predicted_error_tolerance)
-          return done(true);
-        previous_size = predicted;
-        have_correction = last->resolve(r_, work_) == LyapunovStatus::kSuccess;
-      }
-      if (residual_current) {
-        last_step = step_relative;
-        continue;  // a Newton step with a fresh operator from here
       }
     }
-    const double previous = out.residual;
     out.residual = residual_of(x_matrix);
-    if (!(out.residual < previous)) {
+    // Progress is judged on what the line search minimised, ||R||_F^2 (alpha before the step):
+    // the normalised residual also moves with ||X|| and may rise on a damped step far from the
+    // solution (a warm start from a distant sample), which is not rounding level.
+    const double after = r.squaredNorm();
+    if (!(after < alpha)) {
       // No progress (rounding level): keep the better iterate.
-      if (!(out.residual <= previous)) {
+      if (!(after <= alpha)) {
         x = best;
         out.residual = residual_of(x_matrix);
       }

@@ -49,12 +49,18 @@ struct NewtonOutcome {
   bool converged = false;  // reached the residual tolerance (or the step criterion)
   double residual = 0.0;   // normalised residual of the returned X
   double rcond = 0.0;      // of the last Lyapunov solve (NaN for Bartels-Stewart)
+  // The fastest contraction rate measured over the chord steps (+inf when a reused operator had
+  // to be replaced by a fresh factorisation; 0 when no rate was measured).
+  double chord_rate = 0.0;
 };
 
 // Newton steps on X, in step form: (A - G X)^T N + N (A - G X) + R(X) = 0, X <- X + t N with t
 // minimising ||R(X + t N)||_F on [0, 2], where R(X + tN) = (1 - t) R(X) - t^2 N G N.
 // first_step_lyapunov, if given, is already factorised for A - G X of the X passed in (the warm
-// start's Hurwitz test did it) and makes the first step a triangular solve.
+// start's Hurwitz test did it) and makes the first step a triangular solve. With
+// first_step_lyapunov_reused it was factorised for a nearby X (an earlier sample): the
+// iteration then starts with chord steps on it, and a fresh factorisation takes over if they
+// contract slowly or do not lower the residual.
 // With require_small_step (a warm start), each Newton step is followed by up to three chord
 // steps with its factorised operator while they contract fast (see
 // RiccatiSettings::predicted_error_tolerance).
@@ -67,13 +73,15 @@ class NewtonCare {
   NewtonOutcome iterate(const PreparedCare& care, const RiccatiSettings& settings,
                         Eigen::MatrixXd& x, int max_steps, double tolerance,
                         bool require_small_step = false,
-                        LyapunovSolver* first_step_lyapunov = nullptr);
+                        LyapunovSolver* first_step_lyapunov = nullptr,
+                        bool first_step_lyapunov_reused = false);
 
  private:
   template <int kN>
   NewtonOutcome iterate_sized(const PreparedCare& care, const RiccatiSettings& settings,
                               Eigen::MatrixXd& x_matrix, int max_steps, double tolerance,
-                              bool require_small_step, LyapunovSolver* first_step_lyapunov);
+                              bool require_small_step, LyapunovSolver* first_step_lyapunov,
+                              bool first_step_lyapunov_reused);
   void resize(int n);
   int n_ = -1;
   Eigen::MatrixXd r_, work_, ac_, step_, v_, gn_, best_;

@@ -1,6 +1,8 @@
 // The Newton-Kleinman backend: Kleinman's iteration in step form with the exact line search of
-// Benner & Byers (1998), each step one Lyapunov solve. Started from the warm start when
-// A - G X0 is Hurwitz (checked by solve()), otherwise from the Schur solution.
+// Benner & Byers (1998), each step one Lyapunov solve, followed by chord steps on the same
+// factorisation while they contract fast. Started from the warm start when A - G X0 is Hurwitz
+// (checked by solve(), with a Lyapunov operator reused from an earlier sample when it still
+// drives fast chord steps), otherwise from the Schur solution.
 #include "solvers/care_engines.hpp"
 #include "solvers/riccati_backends.hpp"
 
@@ -27,7 +29,9 @@ class NewtonKleinmanRiccatiSolver final : public RiccatiSolver {
     const detail::NewtonOutcome out =
         newton_.iterate(care, s, result.X, s.max_iterations, s.residual_tolerance,
                         /*require_small_step=*/result.warm_started,
-                        result.warm_started ? care.warm_start_lyapunov : nullptr);
+                        result.warm_started ? care.warm_start_lyapunov : nullptr,
+                        result.warm_started && care.warm_start_lyapunov_reused);
+    note_chord_rate(out.chord_rate);
     result.iterations = out.iterations;
     if (out.iterations > 0) result.rcond = out.rcond;
     if (out.status != RiccatiStatus::kSuccess) {

@@ -227,6 +227,8 @@ void RiccatiSolver::solve(const RiccatiProblem& problem, const Eigen::MatrixXd* 
     care.warm_start = (warm_start != nullptr && result.warm_started) ? &warm_ : nullptr;
     care.warm_start_lyapunov =
         (care.warm_start != nullptr && warm_lyapunov_ready_) ? &warm_lyapunov_ : nullptr;
+    care.warm_start_lyapunov_reused = care.warm_start_lyapunov != nullptr && operator_reused_;
+    last_chord_rate_ = std::numeric_limits<double>::infinity();  // unless the backend says
     result.warm_started = false;
     do_solve(care, result);
     if (result.status != RiccatiStatus::kSuccess) {
@@ -319,14 +321,24 @@ bool RiccatiSolver::validate(const RiccatiProblem& p, const Eigen::MatrixXd* war
   rinv_bt_ = p.B.transpose();
   lower_solve(r_llt_.matrixLLT(), rinv_bt_);
   g_.resize(n, n);
-  g_.noalias() = rinv_bt_.transpose() * rinv_bt_;
+  g_.noalias() = rinv_bt_.transpose().lazyProduct(rinv_bt_);
   // A warm start X0 with A - G X0 Hurwitz is a stabilising feedback: it certifies stabilisability.
   warm_lyapunov_ready_ = false;
+  operator_reused_ = false;
   if (warm_start != nullptr) {
     warm_ = 0.5 * (*warm_start + warm_start->transpose());
     ac_ = p.A;
-    ac_.noalias() -= g_ * warm_;
+    ac_.noalias() -= g_.lazyProduct(warm_);
+    if (s.max_reused_chord_rate > 0.0 && operator_reusable_ && reusable_n_ == n &&
+        last_chord_rate_ <= s.max_reused_chord_rate && lyapunov_inequality_holds()) {
+      warm_lyapunov_ready_ = operator_reused_ = true;
+      result.warm_started = true;
+      return true;
+    }
+    operator_reusable_ = false;
     if (closed_loop_hurwitz()) {
+      operator_reusable_ = warm_lyapunov_ready_;
+      reusable_n_ = static_cast<int>(n);
       result.warm_started = true;
       return true;
     }
@@ -371,7 +383,7 @@ bool RiccatiSolver::closed_loop_hurwitz() {
     if (warm_lyapunov_.solve(ac_, identity_, p_) == LyapunovStatus::kSuccess) {
       work_.resize(n, n);
       residual_.resize(n, n);
-      work_.noalias() = p_ * ac_;
+      work_.noalias() = p_.lazyProduct(ac_);
       residual_ = work_ + work_.transpose() + identity_;
       const double size = norm1(ac_) * norm1(p_);
       constexpr double kEps = std::numeric_limits<double>::epsilon();
@@ -383,6 +395,22 @@ bool RiccatiSolver::closed_loop_hurwitz() {
     }
   }
   return closed_loop_schur_.compute(ac_, false) && closed_loop_schur_.spectral_abscissa() < 0.0;
+}
+
+bool RiccatiSolver::lyapunov_inequality_holds() {
+  const Eigen::Index n = ac_.rows();
+  work_.resize(n, n);
+  residual_.resize(n, n);
+  work_.noalias() = p_.lazyProduct(ac_);
+  residual_ = -(work_ + work_.transpose());
+  // Forming P Ac and the sum errs by at most about 2 (n + 2) eps ||P|| ||Ac|| in norm, and
+  // Cholesky's backward error is of the same order: a margin of 8 (n + 2) eps ||P|| ||Ac|| on
+  // the diagonal keeps the test a proof.
+  constexpr double kEps = std::numeric_limits<double>::epsilon();
+  const double margin = 8.0 * double(n + 2) * kEps * norm1(p_) * norm1(ac_);
+  residual_.diagonal().array() -= margin;
+  inequality_llt_.compute(residual_);
+  return inequality_llt_.info() == Eigen::Success;
 }
 
 void RiccatiSolver::remember_a(const Eigen::Ref<const Eigen::MatrixXd>& a, bool hurwitz) {
@@ -401,7 +429,7 @@ void RiccatiSolver::finish(const PreparedCare& care, RiccatiResult& result,
                                         care.norm_g, care.norm_q)
                         : known_residual;
   // K = R^{-1} B^T X = L^{-T} (L^{-1} B^T) X.
-  result.K.noalias() = rinv_bt_ * result.X;
+  result.K.noalias() = rinv_bt_.lazyProduct(result.X);
   lower_transposed_solve(r_llt_.matrixLLT(), result.K);
   if (!(result.residual <= settings_.max_accepted_residual)) {
     std::ostringstream msg;
@@ -425,7 +453,7 @@ void RiccatiSolver::finish(const PreparedCare& care, RiccatiResult& result,
     }
   } else {
     ac_ = p.A;
-    ac_.noalias() -= g_ * result.X;
+    ac_.noalias() -= g_.lazyProduct(result.X);
     if (!closed_loop_schur_.compute(ac_, false)) {
       result.status = RiccatiStatus::kNoConvergence;
       result.detail = "the eigenvalues of the closed loop could not be computed";

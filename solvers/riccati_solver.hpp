@@ -99,6 +99,15 @@ struct RiccatiSettings {
   bool cache_validation = true;
   // Lyapunov solves of the Newton steps: Kronecker up to this n, Bartels-Stewart above.
   int kronecker_max_n = 4;
+  // Newton-Kleinman from a warm start at n <= kronecker_max_n: reuse the Lyapunov operator
+  // factorised at an earlier sample (with its P > 0) while the chord steps it drives contracted
+  // at most this fast on the previous solve. The warm start is then certified Hurwitz by
+  // Lyapunov's inequality Ac^T P + P Ac < 0 with that P (one 4 x 4 Cholesky instead of a
+  // factorisation), and it is corrected by chord steps alone; a slower rate, a failed
+  // inequality or a correction that does not lower the residual brings a fresh factorisation
+  // back. 0 disables the reuse. On the paper's sweep 0.005 refreshes the operator every ~9
+  // samples (measured rates grow by about 6e-4 per sample of age).
+  double max_reused_chord_rate = 0.005;
   // Compute the closed-loop eigenvalues of A - G X. The Schur backend takes them from the stable
   // block of the Hamiltonian's Schur form when it did no refinement step (they are the same
   // eigenvalues, as SLICOT SB02MD reports them); otherwise one eigenvalue computation of an n x n.
@@ -157,6 +166,9 @@ struct PreparedCare {
   // With a warm start at n <= kronecker_max_n: the Lyapunov operator of A - G X0, already
   // factorised by the Hurwitz test (the first Newton step needs the same one); else null.
   LyapunovSolver* warm_start_lyapunov = nullptr;
+  // True when warm_start_lyapunov is an operator reused from an earlier sample (exact for a
+  // nearby A - G X, not this one: it can drive chord steps but not an exact Newton step).
+  bool warm_start_lyapunov_reused = false;
   const Eigen::LLT<Eigen::MatrixXd>* r_llt = nullptr;  // Cholesky factor of R
 };
 
@@ -188,6 +200,9 @@ class RiccatiSolver {
               const double* known_eigenvalues_imag = nullptr,
               double known_residual = std::numeric_limits<double>::quiet_NaN());
   RealSchur& eigen_workspace() { return closed_loop_schur_; }
+  // Newton-Kleinman: the fastest contraction rate its chord steps measured in this solve (+inf
+  // when it needed a fresh factorisation): decides whether the next solve may reuse the operator.
+  void note_chord_rate(double rate) { last_chord_rate_ = rate; }
 
  private:
   // Writes result.X, iterations, rcond and status (and may call finish()).
@@ -199,6 +214,9 @@ class RiccatiSolver {
   // Is ac_ Hurwitz? Lyapunov's test for n <= kronecker_max_n (leaves warm_lyapunov_ factorised),
   // else the eigenvalues. False also when the Lyapunov test is inconclusive and so are they.
   bool closed_loop_hurwitz();
+  // Lyapunov's inequality for ac_ with the P of an earlier Hurwitz test: -(Ac^T P + P Ac) > 0
+  // with a margin for the rounding of forming it, by Cholesky. True proves ac_ Hurwitz.
+  bool lyapunov_inequality_holds();
 
   RiccatiSettings settings_;
   // Workspace of solve() (sized on the first call for an (n, m)).
@@ -206,6 +224,12 @@ class RiccatiSolver {
   Eigen::LLT<Eigen::MatrixXd> p_llt_;
   LyapunovSolver warm_lyapunov_;
   bool warm_lyapunov_ready_ = false;
+  // warm_lyapunov_ and p_ (with p_llt_) hold a factorised operator and its P > 0 from an earlier
+  // Hurwitz test, for n = reusable_n_ (settings.max_reused_chord_rate).
+  bool operator_reusable_ = false, operator_reused_ = false;
+  int reusable_n_ = 0;
+  double last_chord_rate_ = std::numeric_limits<double>::infinity();
+  Eigen::LLT<Eigen::MatrixXd> inequality_llt_;
   Eigen::LLT<Eigen::MatrixXd> r_llt_;
   Eigen::LDLT<Eigen::MatrixXd> q_ldlt_;
   // Cache of the last validated inputs (settings.cache_validation).

@@ -14,6 +14,7 @@
 #include <new>
 #include <nlohmann/json.hpp>
 #include <random>
+#include <vector>
 
 #include "core/controller.hpp"
 #include "tests/support/paper_sdre.hpp"
@@ -262,6 +263,39 @@ TEST_CASE("a non-stabilising warm start falls back to a cold start") {
       newton->solve({A, B, MatrixXd::Identity(2, 2), R}, MatrixXd::Zero(2, 2));
   check_properties(r, A, B, R);
   CHECK_FALSE(r.warm_started);
+}
+
+TEST_CASE("Newton-Kleinman reusing an earlier sample's Lyapunov operator, also across jumps") {
+  // Smooth stretches reuse the operator (chord steps only); the jumps make it stale (slow chords
+  // or a failed Lyapunov inequality) and force a fresh factorisation. Either way the answer is
+  // the one without reuse and the Schur solution's.
+  const PaperSdre p = load_paper();
+  auto schur = sdre::make_riccati_solver("schur");
+  sdre::RiccatiSettings no_reuse;
+  no_reuse.max_reused_chord_rate = 0.0;
+  auto reusing = sdre::make_riccati_solver("newton-kleinman");
+  auto fresh = sdre::make_riccati_solver("newton-kleinman", no_reuse);
+  std::vector<int> samples;
+  for (int k = 0; k < 40; ++k) samples.push_back(k);
+  for (int k : {400, 401, 402, 403, 1500, 1999, 1998, 1000, 1001, 1002, 1003, 1004})
+    samples.push_back(k);
+  sdre::RiccatiResult rs, rr, rf;
+  MatrixXd previous_r, previous_f;
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    INFO("sample " << samples[i]);
+    const MatrixXd B = p.B(dq2_at(samples[i]));
+    schur->solve({p.A, B, p.Q, p.R}, nullptr, rs);
+    reusing->solve({p.A, B, p.Q, p.R}, i == 0 ? nullptr : &previous_r, rr);
+    fresh->solve({p.A, B, p.Q, p.R}, i == 0 ? nullptr : &previous_f, rf);
+    REQUIRE(rr.ok());
+    REQUIRE(rf.ok());
+    CHECK(rr.warm_started == (i != 0));
+    CHECK((rr.X - rs.X).norm() <= 1e-10 * rs.X.norm());
+    CHECK((rr.X - rf.X).norm() <= 1e-12 * rf.X.norm());
+    CHECK(rr.residual <= 1e-13);
+    previous_r = rr.X;
+    previous_f = rf.X;
+  }
 }
 
 TEST_CASE("after the first call for a size, solve allocates nothing") {
