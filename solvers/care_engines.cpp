@@ -356,7 +356,7 @@ NewtonOutcome NewtonCare::iterate_sized(const PreparedCare& care, const RiccatiS
       return done(true);
     }
     if (out.iterations >= max_steps) return done(false);
-    LyapunovStatus ls;
+    LyapunovStatus ls = LyapunovStatus::kSuccess;
     if (out.iterations == 0 && first_is_exact) {
       last = first;
       ls = first->resolve(r_, step_);

@@ -421,8 +421,8 @@ void RiccatiSolver::remember_a(const Eigen::Ref<const Eigen::MatrixXd>& a, bool 
 }
 
 void RiccatiSolver::finish(const PreparedCare& care, RiccatiResult& result,
-                           const double* known_real, const double* known_imag,
-                           double known_residual) {
+                           const double* known_eigenvalues_real,
+                           const double* known_eigenvalues_imag, double known_residual) {
   const RiccatiProblem& p = *care.problem;
   result.residual = std::isnan(known_residual)
                         ? care_residual(p.A, g_, p.Q, result.X, residual_, work_, care.norm_a,
@@ -446,10 +446,10 @@ void RiccatiSolver::finish(const PreparedCare& care, RiccatiResult& result,
   const int n = care.n;
   if (result.closed_loop_eigenvalues.size() != n) result.closed_loop_eigenvalues.resize(n);
   double abscissa = -std::numeric_limits<double>::infinity();
-  if (known_real != nullptr) {
+  if (known_eigenvalues_real != nullptr) {
     for (int i = 0; i < n; ++i) {
-      result.closed_loop_eigenvalues(i) = {known_real[i], known_imag[i]};
-      abscissa = std::max(abscissa, known_real[i]);
+      result.closed_loop_eigenvalues(i) = {known_eigenvalues_real[i], known_eigenvalues_imag[i]};
+      abscissa = std::max(abscissa, known_eigenvalues_real[i]);
     }
   } else {
     ac_ = p.A;

@@ -29,8 +29,8 @@ void standardise_2x2(double& a, double& b, double& c, double& d, double& rt1r, d
   static const double kSafeMin2 =
       std::pow(2.0, static_cast<int>(std::log(kSafeMin / kEps) / std::log(2.0) / 2.0));
   static const double kSafeMax2 = 1.0 / kSafeMin2;
-  if (c == 0.0) {
-    cs = 1.0;
+  if (c == 0.0 || (b != 0.0 && a - d == 0.0 && std::signbit(b) != std::signbit(c))) {
+    cs = 1.0;  // already standard: upper triangular, or a complex pair with equal diagonal
     sn = 0.0;
   } else if (b == 0.0) {  // swap rows and columns
     cs = 0.0;
@@ -38,9 +38,6 @@ void standardise_2x2(double& a, double& b, double& c, double& d, double& rt1r, d
     std::swap(a, d);
     b = -c;
     c = 0.0;
-  } else if (a - d == 0.0 && std::signbit(b) != std::signbit(c)) {
-    cs = 1.0;
-    sn = 0.0;
   } else {
     double temp = a - d;
     double p = 0.5 * temp;

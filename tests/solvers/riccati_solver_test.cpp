@@ -13,6 +13,7 @@
 #include <limits>
 #include <new>
 #include <nlohmann/json.hpp>
+#include <numeric>
 #include <random>
 #include <vector>
 
@@ -275,8 +276,8 @@ TEST_CASE("Newton-Kleinman reusing an earlier sample's Lyapunov operator, also a
   no_reuse.max_reused_chord_rate = 0.0;
   auto reusing = sdre::make_riccati_solver("newton-kleinman");
   auto fresh = sdre::make_riccati_solver("newton-kleinman", no_reuse);
-  std::vector<int> samples;
-  for (int k = 0; k < 40; ++k) samples.push_back(k);
+  std::vector<int> samples(40);
+  std::iota(samples.begin(), samples.end(), 0);
   for (int k : {400, 401, 402, 403, 1500, 1999, 1998, 1000, 1001, 1002, 1003, 1004})
     samples.push_back(k);
   sdre::RiccatiResult rs, rr, rf;

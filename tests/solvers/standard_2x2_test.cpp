@@ -5,15 +5,18 @@
 #include "solvers/detail/standard_2x2.hpp"
 
 #include <array>
+#include <bit>
 #include <catch2/catch.hpp>
 #include <cmath>
-#include <cstring>
+#include <cstdint>
 #include <random>
 
 #include "solvers/detail/lapack.hpp"
 
 namespace {
-bool same_bits(double x, double y) { return std::memcmp(&x, &y, sizeof x) == 0; }
+bool same_bits(double x, double y) {
+  return std::bit_cast<std::uint64_t>(x) == std::bit_cast<std::uint64_t>(y);
+}
 }  // namespace
 
 TEST_CASE("standardise_2x2 gives dlanv2's outputs bit for bit") {
@@ -54,8 +57,8 @@ TEST_CASE("standardise_2x2 gives dlanv2's outputs bit for bit") {
     std::copy(m.begin(), m.end(), theirs.begin());
     sdre::detail::standardise_2x2(ours[0], ours[1], ours[2], ours[3], ours[4], ours[5], ours[6],
                                   ours[7], ours[8], ours[9]);
-    dlanv2_(&theirs[0], &theirs[1], &theirs[2], &theirs[3], &theirs[4], &theirs[5], &theirs[6],
-            &theirs[7], &theirs[8], &theirs[9]);
+    double* t = theirs.data();
+    dlanv2_(t, t + 1, t + 2, t + 3, t + 4, t + 5, t + 6, t + 7, t + 8, t + 9);
     bool equal = true;
     for (int k = 0; k < 10; ++k) equal = equal && same_bits(ours[k], theirs[k]);
     INFO("trial " << trial << ": [" << m[0] << " " << m[1] << "; " << m[2] << " " << m[3] << "]");
