@@ -325,7 +325,9 @@ bool RiccatiSolver::validate(const RiccatiProblem& p, const Eigen::MatrixXd* war
   // A warm start X0 with A - G X0 Hurwitz is a stabilising feedback: it certifies stabilisability.
   warm_lyapunov_ready_ = false;
   operator_reused_ = false;
-  if (warm_start != nullptr) {
+  // A direct backend needs no warm-start test when A is known Hurwitz (nothing to certify).
+  const bool warm_start_useful = uses_warm_start() || !(a_known && a_hurwitz_);
+  if (warm_start != nullptr && warm_start_useful) {
     warm_ = 0.5 * (*warm_start + warm_start->transpose());
     ac_ = p.A;
     ac_.noalias() -= g_.lazyProduct(warm_);

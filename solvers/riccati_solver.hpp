@@ -180,6 +180,9 @@ class RiccatiSolver {
   RiccatiSolver& operator=(const RiccatiSolver&) = delete;
 
   virtual std::string name() const = 0;
+  // Whether the backend iterates from a warm start (false: a direct method, for which a warm
+  // start only serves as a certificate of stabilisability when that is not known already).
+  virtual bool uses_warm_start() const { return true; }
   const RiccatiSettings& settings() const { return settings_; }
 
   RiccatiResult solve(const RiccatiProblem& problem);

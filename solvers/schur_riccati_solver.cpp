@@ -12,6 +12,7 @@ class SchurRiccatiSolver final : public RiccatiSolver {
  public:
   using RiccatiSolver::RiccatiSolver;
   std::string name() const override { return "schur"; }
+  bool uses_warm_start() const override { return false; }
 
  private:
   void do_solve(const PreparedCare& care, RiccatiResult& result) override {
