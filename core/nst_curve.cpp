@@ -2,11 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <limits>
-#include <numeric>
 #include <sstream>
 #include <stdexcept>
 #include <utility>
+
+#include "core/polynomial_roots.hpp"
 
 namespace sdre {
 
@@ -61,47 +63,35 @@ NstCurve::NstCurve(NstCurveSettings settings) : settings_(std::move(settings)) {
     throw std::invalid_argument("NST curve: f_t(0) must be 0 (eq. 19), got constant coefficient " +
                                 std::to_string(c[0]));
   }
-  // Monotone on the fit: checked on a fine grid of the clipped curve (a tolerance of 1e-9 of the
-  // tension scale allows rounding, not a real decrease).
-  constexpr int kGrid = 20000;
-  double previous = std::max(0.0, polynomial(settings_.fit_min));
+  // Monotone on the fit: the critical points of p (the sign changes of p') split the range into
+  // pieces on which p is monotone; on none may max(0, p) fall by more than 1e-9 of the tension
+  // scale (that allows rounding, not a real decrease).
+  std::vector<double> ends =
+      polynomial_sign_changes(polynomial_derivative(c), settings_.fit_min, settings_.fit_max);
+  ends.insert(ends.begin(), settings_.fit_min);
+  ends.push_back(settings_.fit_max);
   const double scale = std::max(1.0, std::abs(polynomial(settings_.fit_max)));
-  for (int i = 1; i <= kGrid; ++i) {
-    const double l = settings_.fit_min + (settings_.fit_max - settings_.fit_min) * i / kGrid;
-    const double f = std::max(0.0, polynomial(l));
-    if (f < previous - 1e-9 * scale) {
+  for (std::size_t i = 1; i < ends.size(); ++i) {
+    const double from = std::max(0.0, polynomial(ends[i - 1]));
+    const double to = std::max(0.0, polynomial(ends[i]));
+    if (to < from - 1e-9 * scale) {
       std::ostringstream msg;
-      msg << "NST curve: tension is not monotone on the fitted range: it decreases from "
-          << previous << " N to " << f << " N at l = " << l << " m";
+      msg << "NST curve: tension is not monotone on the fitted range: it decreases from " << from
+          << " N at l = " << ends[i - 1] << " m to " << to << " N at l = " << ends[i] << " m";
       throw std::invalid_argument(msg.str());
     }
-    previous = f;
   }
   find_kinks();
 }
 
 void NstCurve::find_kinks() {
-  // Where max(0, p) switches between 0 and p: sign changes of p on (0, fit_max], located on a
-  // grid and refined by bisection; plus 0 itself when the tension rises from l = 0 at once.
+  // Where max(0, p) switches between 0 and p: the sign changes of p on (1e-9 fit_max, fit_max)
+  // (p(0) may be a rounding away from 0); plus 0 itself when the tension rises from l = 0 at once.
   const double hi = settings_.fit_max;
-  constexpr int kGrid = 20000;
-  if (polynomial(hi * 1e-9) > 0.0 || polynomial_slope(0.0) > 0.0) kinks_.push_back(0.0);
-  double previous_l = 0.0;
-  double previous = polynomial(hi * 1e-9);
-  for (int i = 1; i <= kGrid; ++i) {
-    const double l = hi * i / kGrid;
-    const double p = polynomial(l);
-    if ((previous <= 0.0) != (p <= 0.0)) {
-      double a = previous_l, b = l;
-      for (int k = 0; k < 200 && b - a > 1e-15 * hi; ++k) {
-        const double mid = 0.5 * (a + b);
-        ((polynomial(mid) <= 0.0) == (previous <= 0.0) ? a : b) = mid;
-      }
-      kinks_.push_back(0.5 * (a + b));
-    }
-    previous_l = l;
-    previous = p;
-  }
+  const double lo = hi * 1e-9;
+  if (polynomial(lo) > 0.0 || polynomial_slope(0.0) > 0.0) kinks_.push_back(0.0);
+  const std::vector<double> changes = polynomial_sign_changes(settings_.coefficients, lo, hi);
+  kinks_.insert(kinks_.end(), changes.begin(), changes.end());
   if (settings_.policy == OutOfRangePolicy::kEndSlope) {
     if (settings_.fit_min > 0.0) kinks_.push_back(settings_.fit_min);
     kinks_.push_back(settings_.fit_max);
@@ -110,10 +100,7 @@ void NstCurve::find_kinks() {
 }
 
 double NstCurve::polynomial(double elongation) const {
-  const auto& c = settings_.coefficients;
-  return std::accumulate(c.rbegin(), c.rend(), 0.0, [elongation](double value, double ck) {
-    return value * elongation + ck;  // Horner
-  });
+  return polynomial_value(settings_.coefficients, elongation);  // Horner
 }
 
 double NstCurve::polynomial_slope(double elongation) const {

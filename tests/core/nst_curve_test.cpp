@@ -1,8 +1,16 @@
 #include "core/nst_curve.hpp"
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <random>
 #include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "tests/support/polynomial_reference.hpp"
+#include "tests/support/test_arms.hpp"
 
 using sdre::NstCurve;
 using sdre::NstCurveSettings;
@@ -125,4 +133,166 @@ TEST_CASE("NST curve: kinks are where the tension is not smooth", "[nst]") {
   CHECK(raw.kinks().size() == 1);
   const NstCurve no_dip({{0.0, 100.0, 1e5}, 0.0, 0.01, OutOfRangePolicy::kPolynomial});
   CHECK(no_dip.kinks() == std::vector<double>{0.0});
+}
+
+namespace {
+
+// The constructor's verdict on a curve fitted over [fit_min, fit_max].
+bool accepted(const NstCurveSettings& s) {
+  try {
+    const NstCurve curve(s);
+    return true;
+  } catch (const std::invalid_argument&) {
+    return false;
+  }
+}
+
+// The kinks against the dense-grid reference: 0 by its rule, the others where the grid sees p
+// change sign on (1e-9 fit_max, fit_max). Under the polynomial policy (no end-of-fit kinks).
+std::string kinks_mismatch(const NstCurve& curve, int grid) {
+  const auto& s = curve.settings();
+  const double lo = 1e-9 * s.fit_max;
+  std::vector<double> inside = curve.kinks();
+  const bool zero = curve.polynomial(lo) > 0.0 || curve.polynomial_slope(0.0) > 0.0;
+  if (zero != (!inside.empty() && inside.front() == 0.0)) return "the kink at 0";
+  if (zero) inside.erase(inside.begin());
+  return sdre::test::sign_change_mismatch(s.coefficients, lo, s.fit_max, inside, grid);
+}
+
+}  // namespace
+
+TEST_CASE("NST curve: the monotone verdict and the kinks agree with a dense grid", "[nst]") {
+  std::mt19937 rng(20261215);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  constexpr int kGrid = 200000;
+  int accepted_count = 0;
+  int rejected_count = 0;
+  int undecided = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    // a l Π (l − r)^m, degree 1 to 6, on [0, 1] or [0.3, 1]. Half the trials keep every root at
+    // or below fit_min with a > 0: monotone on the fit (Gauss–Lucas), with kinks below it.
+    const int degree = 1 + trial % 6;
+    const double fit_min = (trial / 6) % 2 == 0 ? 0.0 : 0.3;
+    const bool monotone_by_construction = (trial / 12) % 2 == 0;
+    std::vector<std::pair<double, int>> roots{{0.0, 1}};
+    for (int total = 1; total < degree;) {
+      const double u = unit(rng);
+      const int m = std::min(degree - total, u < 0.6 ? 1 : (u < 0.85 ? 2 : 3));
+      const double r =
+          monotone_by_construction ? -0.3 + (fit_min + 0.3) * unit(rng) : -0.2 + 1.4 * unit(rng);
+      roots.emplace_back(r, m);
+      total += m;
+    }
+    const double a =
+        (monotone_by_construction || unit(rng) < 0.5 ? 1.0 : -1.0) * (0.5 + 10.0 * unit(rng));
+    const NstCurveSettings s{sdre::test::polynomial_from_roots(a, roots), fit_min, 1.0,
+                             OutOfRangePolicy::kPolynomial};
+    INFO("trial " << trial << ", first coefficients " << s.coefficients[1] << ", "
+                  << s.coefficients.back() << ", degree " << degree);
+    // The grid resolves a fall to about |p''| h² ≲ 1e-8 here: falls near the threshold are
+    // left to the exact cases below.
+    const double tolerance =
+        1e-9 * std::max(1.0, std::abs(sdre::test::horner(s.coefficients, 1.0)));
+    const double fall = sdre::test::dense_grid_largest_fall(s.coefficients, fit_min, 1.0, kGrid);
+    if (fall > 0.01 * tolerance && fall < 100 * tolerance) {
+      ++undecided;
+      continue;
+    }
+    const bool monotone = fall <= tolerance;
+    const bool ok = accepted(s);
+    CHECK(ok == monotone);
+    if (monotone_by_construction) CHECK(monotone);
+    if (!monotone || !ok) {
+      ++rejected_count;
+      continue;
+    }
+    ++accepted_count;
+    CHECK(kinks_mismatch(NstCurve(s), kGrid).empty());
+  }
+  CHECK(accepted_count > 100);
+  CHECK(rejected_count > 50);
+  CHECK(undecided < 5);
+}
+
+TEST_CASE("NST curve: tangencies and curves that decrease only slightly", "[nst]") {
+  SECTION("p' touches zero inside the fit (1e6 ((l − r)³ + r³)): monotone, one kink at 0") {
+    for (double r : {0.004, 0.006, 0.0095}) {
+      NstCurveSettings s{sdre::test::polynomial_from_roots(1e6, {{r, 3}}), 0.0, 0.012,
+                         OutOfRangePolicy::kPolynomial};
+      s.coefficients[0] = 0.0;  // + 1e6 r³: p' = 3e6 (l − r)² ≥ 0, p > 0 on (0, 12 mm]
+      const NstCurve curve(s);
+      CHECK(curve.kinks() == std::vector<double>{0.0});
+    }
+  }
+  SECTION("p touches zero inside the fit (l (l − r)²): a tangency is no kink") {
+    for (double r : {0.3, 0.5}) {
+      const NstCurveSettings s{sdre::test::polynomial_from_roots(1.0, {{0.0, 1}, {r, 2}}), r, 1.0,
+                               OutOfRangePolicy::kPolynomial};
+      const NstCurve curve(s);
+      CHECK(curve.kinks().front() == 0.0);
+      CHECK(kinks_mismatch(curve, 200000).empty());
+      CHECK(curve.kinks().size() % 2 == 1);  // 0, then pairs of rounding at most
+    }
+  }
+  SECTION("a local maximum and minimum w apart fall by w³/2: rejected above 1e-9 of scale") {
+    // p = l³ − 1.5 (u + v) l² + 3 u v l, p' = 3 (l − u)(l − v), u, v = 0.5 ∓ w/2; p(1) < 1 so
+    // the tolerance is 1e-9 N. A grid of 20,000 cells sees at most 1.2e-10 per cell here.
+    const auto curve = [](double fall) {
+      const double w = std::cbrt(2.0 * fall);
+      const double u = 0.5 - 0.5 * w;
+      const double v = 0.5 + 0.5 * w;
+      return NstCurveSettings{
+          {0.0, 3.0 * u * v, -1.5 * (u + v), 1.0}, 0.0, 1.0, OutOfRangePolicy::kEndSlope};
+    };
+    CHECK_THROWS_WITH(NstCurve(curve(3e-9)),
+                      Catch::Contains("not monotone") && Catch::Contains("at l = 0.499") &&
+                          Catch::Contains(" m to ") && Catch::Contains("at l = 0.500"));
+    CHECK_NOTHROW(NstCurve(curve(0.3e-9)));
+  }
+  SECTION("a decrease while p < 0 is clipped away (l² (l − 0.5) falls on (0, 1/3))") {
+    const NstCurve curve({sdre::test::polynomial_from_roots(1.0, {{0.0, 2}, {0.5, 1}}), 0.0, 1.0,
+                          OutOfRangePolicy::kPolynomial});
+    REQUIRE(curve.kinks().size() == 1);
+    CHECK(curve.kinks()[0] == Approx(0.5).epsilon(1e-15));
+  }
+}
+
+TEST_CASE("NST curve: the arms of data/arms, exact checks against a dense grid", "[nst]") {
+  for (bool printed : {false, true}) {
+    const NstCurveSettings s = sdre::test::paper_arm_file(printed).parameters.nst;
+    const NstCurve curve(s);
+    INFO((printed ? "printed" : "nominal") << " arm");
+    CHECK(sdre::test::dense_grid_largest_fall(s.coefficients, s.fit_min, s.fit_max, 1000000) <=
+          1e-9 * curve.polynomial(s.fit_max));
+    REQUIRE(curve.kinks().size() == 2);
+    CHECK(curve.kinks()[1] == s.fit_max);
+    NstCurveSettings raw = s;
+    raw.policy = OutOfRangePolicy::kPolynomial;
+    CHECK(kinks_mismatch(NstCurve(raw), 1000000).empty());
+    CHECK(NstCurve(raw).kinks() == std::vector<double>{curve.kinks()[0]});
+  }
+  // Perturbed paper curves (each coefficient by up to ±30 %): the verdict matches the grid.
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> factor(0.7, 1.3);
+  int rejected = 0;
+  int compared = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    NstCurveSettings s = paper_curve(OutOfRangePolicy::kPolynomial);
+    for (std::size_t k = 1; k < s.coefficients.size(); ++k) s.coefficients[k] *= factor(rng);
+    const double tolerance =
+        1e-9 * std::max(1.0, std::abs(sdre::test::horner(s.coefficients, 0.012)));
+    const double fall = sdre::test::dense_grid_largest_fall(s.coefficients, 0.0, 0.012, 200000);
+    if (fall > 0.01 * tolerance && fall < 100 * tolerance) continue;
+    ++compared;
+    INFO("trial " << trial << ", fall on the grid " << fall);
+    CHECK(accepted(s) == (fall <= tolerance));
+    if (fall > tolerance) {
+      ++rejected;
+    } else {
+      CHECK(kinks_mismatch(NstCurve(s), 200000).empty());
+    }
+  }
+  CHECK(compared > 190);
+  CHECK(rejected > 10);
+  CHECK(rejected < compared - 10);
 }
