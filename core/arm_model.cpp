@@ -78,7 +78,7 @@ ArmModel::ArmModel(ArmParameters parameters)
                      std::to_string(m) + ", N = " + std::to_string(n));
   require(p.tendon_jacobian.allFinite(), "tendon jacobian must be finite");
   Eigen::JacobiSVD<Eigen::MatrixXd> svd(p.tendon_jacobian);
-  const Eigen::VectorXd sigma = svd.singularValues();
+  const Eigen::VectorXd& sigma = svd.singularValues();
   require(sigma[n - 1] > 1e-12 * sigma[0], "tendon jacobian must have rank N (eq. 18)");
   require(p.motor_pulley_radii.size() == m, "motor pulley radii must have one entry per tendon (" +
                                                 std::to_string(m) + "), got " +

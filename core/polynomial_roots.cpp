@@ -87,7 +87,7 @@ std::vector<double> crossings(const std::vector<double>& q, double lo, double hi
 
 double polynomial_value(const std::vector<double>& coefficients, double x) {
   double value = 0.0;
-  for (auto ck = coefficients.rbegin(); ck != coefficients.rend(); ++ck) value = value * x + *ck;
+  for (std::size_t k = coefficients.size(); k-- > 0;) value = value * x + coefficients[k];
   return value;
 }
 
@@ -118,7 +118,7 @@ std::vector<double> polynomial_sign_changes(const std::vector<double>& coefficie
   // From the linear one (monotone on the whole interval) up: the sign changes of each are the
   // critical points of the one above it.
   std::vector<double> changes;
-  for (auto q = chain.rbegin(); q != chain.rend(); ++q) changes = crossings(*q, lo, hi, changes);
+  for (std::size_t k = chain.size(); k-- > 0;) changes = crossings(chain[k], lo, hi, changes);
   return changes;
 }
 

@@ -78,6 +78,7 @@ std::vector<std::vector<int>> q_groups(const TuningStudyConfig& s) {
       break;
     case QGrouping::kShared: {
       std::vector<int> all;
+      all.reserve(2 * static_cast<std::size_t>(n));
       for (int i = 0; i < 2 * n; ++i) all.push_back(i);
       g.push_back(all);
     } break;
@@ -92,6 +93,7 @@ std::vector<std::vector<int>> r_groups(const TuningStudyConfig& s) {
     for (int i = 0; i < m; ++i) g.push_back({i});
   } else {
     std::vector<int> all;
+    all.reserve(static_cast<std::size_t>(m));
     for (int i = 0; i < m; ++i) all.push_back(i);
     g.push_back(all);
   }
@@ -811,6 +813,7 @@ TuningResult run_tuning_study(const TuningStudyConfig& s, const TuningOptions& o
       for (int k = 0; k < stage.starts; ++k) run_start(k);
     } else {
       std::vector<std::thread> pool;
+      pool.reserve(static_cast<std::size_t>(concurrent));
       for (int w = 0; w < concurrent; ++w) {
         pool.emplace_back([&, w] {
           for (int k = w; k < stage.starts; k += concurrent) run_start(k);

@@ -9,8 +9,8 @@
 
 namespace sdre {
 
-YamlValue::YamlValue(YAML::Node node, std::string file, std::string path)
-    : node_(std::move(node)), file_(std::move(file)), path_(std::move(path)) {}
+YamlValue::YamlValue(const YAML::Node& node, std::string file, std::string path)
+    : node_(node), file_(std::move(file)), path_(std::move(path)) {}
 
 std::string YamlValue::where() const {
   std::string location = file_;

@@ -15,7 +15,7 @@ namespace sdre {
 
 class YamlValue {
  public:
-  YamlValue(YAML::Node node, std::string file, std::string path);
+  YamlValue(const YAML::Node& node, std::string file, std::string path);
 
   // "file:line:column (key 'a.b[2].c')" for messages.
   std::string where() const;

@@ -115,6 +115,7 @@ struct Session {
   }
 };
 
+// NOLINTNEXTLINE(readability-non-const-parameter): NLopt's nlopt_func takes a writable gradient
 double objective_trampoline(unsigned n, const double* x, double* grad, void* data) {
   auto* s = static_cast<Session*>(data);
   (void)grad;  // derivative-free algorithms only
@@ -123,6 +124,7 @@ double objective_trampoline(unsigned n, const double* x, double* grad, void* dat
   return s->last_f;
 }
 
+// NOLINTNEXTLINE(readability-non-const-parameter): nlopt_mfunc takes a writable gradient
 void constraints_trampoline(unsigned m, double* result, unsigned n, const double* x, double* grad,
                             void* data) {
   auto* s = static_cast<Session*>(data);

@@ -73,7 +73,7 @@ bool nlopt_is_global(const std::string& algorithm);
 bool nlopt_is_stochastic(const std::string& algorithm);
 // Throws std::invalid_argument for a name NLopt does not know or one needing gradients; the
 // message lists the derivative-free names.
-void nlopt_check_algorithm(const std::string& algorithm);
+void nlopt_check_algorithm(const std::string& name);
 std::vector<std::string> nlopt_derivative_free_algorithms();
 
 // Minimises from x0 (clamped into the box). Throws std::invalid_argument for a malformed problem

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <limits>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
 #include <sundials/sundials_context.hpp>
@@ -55,10 +56,8 @@ constexpr int kRecoverable = 1;
 
 std::string flag_name(int flag) {
   // CVodeGetReturnFlagName returns malloc'd memory.
-  char* name = CVodeGetReturnFlagName(flag);
-  std::string out = name != nullptr ? name : "unknown flag";
-  std::free(name);
-  return out;
+  const std::unique_ptr<char, decltype(&std::free)> name(CVodeGetReturnFlagName(flag), &std::free);
+  return name != nullptr ? std::string(name.get()) : std::string("unknown flag");
 }
 
 void check_setup(int flag, const char* call) {
@@ -121,7 +120,9 @@ bool is_callback_flag(int flag) {
 
 struct OdeIntegrator::Impl {
   Impl(int n, OdeFunctions f, OdeIntegratorSettings s)
-      : n(n), functions(std::move(f)), settings(std::move(s)), crossed(functions.switching_count) {}
+      : n(n), functions(std::move(f)), settings(s), crossed(functions.switching_count) {}
+  Impl(const Impl&) = delete;  // owns the CVODE memory
+  Impl& operator=(const Impl&) = delete;
   ~Impl() {
     if (mem != nullptr) CVodeFree(&mem);
     if (linear_solver != nullptr) SUNLinSolFree(linear_solver);
@@ -213,6 +214,7 @@ struct OdeIntegrator::Impl {
     }
   }
 
+  // NOLINTNEXTLINE(readability-non-const-parameter): CVErrHandlerFn's signature has char* msg
   static void error_handler(int error_code, const char* module, const char* function, char* msg,
                             void* user_data) {
     auto* self = static_cast<Impl*>(user_data);
@@ -271,7 +273,7 @@ struct OdeIntegrator::Impl {
 OdeIntegrator::OdeIntegrator(int state_size, OdeFunctions functions,
                              OdeIntegratorSettings settings) {
   validate(state_size, functions, settings);
-  impl_ = std::make_unique<Impl>(state_size, std::move(functions), std::move(settings));
+  impl_ = std::make_unique<Impl>(state_size, std::move(functions), settings);
   Impl& m = *impl_;
   const OdeIntegratorSettings& s = m.settings;
 
