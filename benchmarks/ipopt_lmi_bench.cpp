@@ -39,7 +39,7 @@ Paper load_paper(bool spread) {
   const Eigen::MatrixXd E = matrix_from_json(j["E"]), F2 = matrix_from_json(j["F2"]);
   for (int s = 0; s < 20; ++s) {
     const long k = spread ? std::lround(1999.0 * s / 19.0) : s;
-    q.B.push_back(E + F2 * ((-90.0 + 135.0 * static_cast<double>(k) / 1999.0) * M_PI / 180.0));
+    q.B.emplace_back(E + F2 * ((-90.0 + 135.0 * static_cast<double>(k) / 1999.0) * M_PI / 180.0));
   }
   return q;
 }

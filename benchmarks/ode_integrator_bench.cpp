@@ -57,7 +57,7 @@ void BM_OneInterval(benchmark::State& state) {
     benchmark::DoNotOptimize(x.data());
   }
   const auto& stats = integrator.statistics();
-  const double n = static_cast<double>(stats.intervals);
+  const auto n = static_cast<double>(stats.intervals);
   state.counters["steps"] = stats.steps / n;
   state.counters["rhs"] = (stats.rhs_evaluations + stats.rhs_evaluations_jacobian) / n;
   state.counters["jac"] = stats.jacobian_evaluations / n;

@@ -8,9 +8,9 @@
 //   threads — the form of a single NLopt run's evaluations.
 // BM_Study/W: the whole study of tune.yaml on W threads (one iteration; evaluations as counter).
 #include <benchmark/benchmark.h>
-#include <time.h>
 
 #include <cmath>
+#include <ctime>
 #include <thread>
 #include <vector>
 
@@ -72,9 +72,10 @@ void BM_EvaluateBatch(benchmark::State& state) {
   for (auto _ : state) {
     std::vector<double> objective(points.size());
     std::vector<std::thread> pool;
+    pool.reserve(static_cast<std::size_t>(workers));
     for (int w = 0; w < workers; ++w) {
       pool.emplace_back([&, w] {
-        for (std::size_t i = static_cast<std::size_t>(w); i < points.size();
+        for (auto i = static_cast<std::size_t>(w); i < points.size();
              i += static_cast<std::size_t>(workers)) {
           objective[i] = evaluator.evaluate(points[i], 1).objective;
         }
@@ -83,7 +84,7 @@ void BM_EvaluateBatch(benchmark::State& state) {
     for (auto& t : pool) t.join();
     benchmark::DoNotOptimize(objective.data());
   }
-  const double evaluations = static_cast<double>(points.size() * state.iterations());
+  const auto evaluations = static_cast<double>(points.size() * state.iterations());
   state.counters["evaluations_per_s"] =
       benchmark::Counter(evaluations, benchmark::Counter::kIsRate);
   state.counters["cpu_ms_per_evaluation"] = 1e3 * (process_cpu_seconds() - cpu0) / evaluations;
