@@ -248,7 +248,7 @@ TEST_CASE("write_certificate_report: missing or garbled keys are statuses naming
 TEST_CASE("write_certificate_report: not JSON is a status naming the file",
           "[report][certificate][errors]") {
   sdre::test::TempDir dir;
-  dir.write("certificate.json", "{\"status\": \"complete\", ");
+  dir.write("certificate.json", R"({"status": "complete", )");
   const sdre::ReportResult result = sdre::write_certificate_report(dir.path());
   CHECK_FALSE(result.ok);
   CHECK_THAT(result.message,

@@ -101,7 +101,7 @@ TEST_CASE("certificate: xᵀΔXx is V̇ along the model's closed loop (eq. 8)", 
     const Eigen::MatrixXd b = model.B(z);
     return model.A(z) * z - b * (r.inverse() * b.transpose() * xz * z);
   };
-  auto step = [&](Eigen::Vector2d z, double dt) {
+  auto step = [&](const Eigen::Vector2d& z, double dt) {
     const Eigen::Vector2d k1 = f(z), k2 = f(z + 0.5 * dt * k1), k3 = f(z + 0.5 * dt * k2),
                           k4 = f(z + dt * k3);
     return Eigen::Vector2d(z + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4));

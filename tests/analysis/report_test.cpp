@@ -50,8 +50,8 @@ std::string trajectory_csv(double damping, double omega, bool extra_columns) {
       l[i] = 0.00415 + 0.015 * (jt[i][0] * dq[0] + jt[i][1] * dq[1]);
       csv << ',' << -0.5 * (jt[i][0] * dq[0] + jt[i][1] * dq[1]);  // u_i
     }
-    for (int i = 0; i < kTendons; ++i) csv << ',' << l[i];
-    for (int i = 0; i < kTendons; ++i) csv << ',' << (l[i] > 0 ? 2080.0 * l[i] : 0.0);
+    for (double li : l) csv << ',' << li;
+    for (double li : l) csv << ',' << (li > 0 ? 2080.0 * li : 0.0);
     const double v =
         3.0 * (dq[0] * dq[0] + dq[1] * dq[1]) + 0.01 * (dqdot[0] * dqdot[0] + dqdot[1] * dqdot[1]);
     csv << ',' << v << ',' << 40.0 + (k % 7) << ',' << (k == 50 ? 1 : 0);
@@ -189,7 +189,7 @@ TEST_CASE("write_run_report: garbled inputs are statuses naming the file and wha
                Catch::Contains("SDRE/trajectory.csv") && Catch::Contains("not found"));
   }
   SECTION("a summary.json that is not JSON") {
-    dir.write("summary.json", "{\"status\": \"complete\", ");
+    dir.write("summary.json", R"({"status": "complete", )");
     const sdre::ReportResult result = sdre::write_run_report(dir.path());
     CHECK_FALSE(result.ok);
     CHECK_THAT(result.message,

@@ -74,7 +74,7 @@ TEST_CASE("sdre run: the same inputs give the same results, timings aside", "[cl
                 .exit_code == 0);
   }
   // Trajectories are byte-identical except the solve-time column.
-  auto without_timing = [](std::string csv) {
+  auto without_timing = [](const std::string& csv) {
     std::stringstream in(csv), out;
     std::string line;
     while (std::getline(in, line)) {

@@ -150,6 +150,7 @@ TEST_CASE("tuning: runs on threads sharing one setup repeat the serial runs bit 
   REQUIRE(serial.status == sdre::RunStatus::kComplete);
   std::vector<sdre::ControllerRun> parallel(4);
   std::vector<std::thread> threads;
+  threads.reserve(parallel.size());
   for (auto& r : parallel) {
     threads.emplace_back([&] { r = sdre::run_controller(study.experiment, setup, c); });
   }

@@ -20,7 +20,9 @@ void check_corpus(const std::string& target, const std::function<std::string(std
     std::ifstream in(entry.path(), std::ios::binary);
     const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
     INFO(entry.path().string());
-    CHECK(body(text) == "");
+    const std::string problem = body(text);
+    INFO(problem);
+    CHECK(problem.empty());
     ++files;
   }
   CHECK(files > 0);

@@ -43,8 +43,7 @@ std::string expect_only_input_errors(const std::string& file, Read read) {
 inline std::string arm_file_input(const std::string& text) {
   const std::string file = "fuzz-arm.yaml";
   std::optional<ArmFile> arm;
-  const std::string problem =
-      expect_only_input_errors(file, [&] { arm = parse_arm_file(text, file); });
+  std::string problem = expect_only_input_errors(file, [&] { arm = parse_arm_file(text, file); });
   if (!problem.empty() || !arm) return problem;
   return expect_only_input_errors("", [&] {
     const ArmModel model(arm->parameters);

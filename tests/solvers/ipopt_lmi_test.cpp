@@ -338,10 +338,12 @@ TEST_CASE("box search: exceptions in callbacks are recorded, never thrown throug
 
 TEST_CASE("concurrent Ipopt solves from several threads equal sequential ones") {
   std::vector<MatrixXd> margins;
+  margins.reserve(8);
   for (int k = 0; k < 8; ++k)
     margins.push_back(random_symmetric(3 + k % 3, 300u + k, k % 2 ? 1.0 : -4.0));
   const Care care = random_care(3, 2, 77);
   std::vector<double> sequential;
+  sequential.reserve(margins.size());
   for (const MatrixXd& d : margins) sequential.push_back(sdre::lmi_negativity_margin(d).margin);
   const long lmi_before = sdre::ipopt_solve_count();
   const MatrixXd x_sequential =
@@ -354,6 +356,7 @@ TEST_CASE("concurrent Ipopt solves from several threads equal sequential ones") 
   std::vector<std::vector<double>> got(kThreads);
   std::vector<MatrixXd> x(kThreads);
   std::vector<std::thread> threads;
+  threads.reserve(kThreads);
   for (int t = 0; t < kThreads; ++t) {
     threads.emplace_back([&, t] {
       for (const MatrixXd& d : margins) got[t].push_back(sdre::lmi_negativity_margin(d).margin);

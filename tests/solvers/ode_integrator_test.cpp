@@ -430,7 +430,9 @@ TEST_CASE("ODE integrator: exceptions in callbacks never cross CVODE", "[ode]") 
   SECTION("jacobian") {
     OdeFunctions f;
     f.rhs = [](double, const ConstVector& x, Vector xdot) { xdot = -x; };
-    f.jacobian = [](double, const ConstVector&, Matrix) { throw std::logic_error("no Jacobian"); };
+    f.jacobian = [](double, const ConstVector&, OdeFunctions::Matrix) {
+      throw std::logic_error("no Jacobian");
+    };
     OdeIntegratorSettings s = tight();
     s.analytic_jacobian = true;
     OdeIntegrator integrator(1, f, s);

@@ -31,7 +31,7 @@ inline std::vector<double> polynomial_from_roots(double a,
 
 inline double horner(const std::vector<double>& c, double x) {
   double value = 0.0;
-  for (auto ck = c.rbegin(); ck != c.rend(); ++ck) value = value * x + *ck;
+  for (std::size_t k = c.size(); k-- > 0;) value = value * x + c[k];
   return value;
 }
 
@@ -40,8 +40,7 @@ inline double horner(const std::vector<double>& c, double x) {
 inline int reliable_sign(const std::vector<double>& c, double x) {
   const double value = horner(c, x);
   double magnitude = 0.0;
-  for (auto ck = c.rbegin(); ck != c.rend(); ++ck)
-    magnitude = magnitude * std::abs(x) + std::abs(*ck);
+  for (std::size_t k = c.size(); k-- > 0;) magnitude = magnitude * std::abs(x) + std::abs(c[k]);
   const double bound =
       4.0 * static_cast<double>(c.size()) * std::numeric_limits<double>::epsilon() * magnitude;
   if (std::abs(value) <= bound) return 0;
