@@ -66,8 +66,9 @@ NstCurve::NstCurve(NstCurveSettings settings) : settings_(std::move(settings)) {
   // Monotone on the fit: the critical points of p (the sign changes of p') split the range into
   // pieces on which p is monotone; on none may max(0, p) fall by more than 1e-9 of the tension
   // scale (that allows rounding, not a real decrease).
+  slope_coefficients_ = polynomial_derivative(c);
   std::vector<double> ends =
-      polynomial_sign_changes(polynomial_derivative(c), settings_.fit_min, settings_.fit_max);
+      polynomial_sign_changes(slope_coefficients_, settings_.fit_min, settings_.fit_max);
   ends.insert(ends.begin(), settings_.fit_min);
   ends.push_back(settings_.fit_max);
   const double scale = std::max(1.0, std::abs(polynomial(settings_.fit_max)));
@@ -104,11 +105,7 @@ double NstCurve::polynomial(double elongation) const {
 }
 
 double NstCurve::polynomial_slope(double elongation) const {
-  double value = 0.0;
-  const auto& c = settings_.coefficients;
-  for (std::size_t k = c.size() - 1; k >= 1; --k)
-    value = value * elongation + static_cast<double>(k) * c[k];
-  return value;
+  return polynomial_value(slope_coefficients_, elongation);
 }
 
 double NstCurve::polynomial_curvature(double elongation) const {

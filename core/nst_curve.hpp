@@ -76,6 +76,7 @@ class NstCurve {
   void find_kinks();
   TensionSample evaluate_polynomial(double elongation, TendonRegime regime) const;
   NstCurveSettings settings_;
+  std::vector<double> slope_coefficients_;  // of p' (polynomial_derivative of the coefficients)
   std::vector<double> kinks_;
 };
 

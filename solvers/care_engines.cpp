@@ -296,7 +296,7 @@ NewtonOutcome NewtonCare::iterate_sized(const PreparedCare& care, const RiccatiS
   // sweep), and the error left after C_k is about rho / (1 - rho) ||C_k||: chord_error, relative
   // to ||X||. After a Newton step of relative size s, C_1 needs no residual evaluation,
   // R(X + tN) = (1 - t) R(X) - t^2 N G N gives C_1 = (1 - t) N + t^2 L^{-1}(N G N), the error of
-  // the new X to second order, and its error estimate is ||C_1|| (s + ||C_1||). work holds C_1 on
+  // the new X to second order, and its error estimate is ||C_1|| max(s, ||C_1||). work holds C_1 on
   // entry; previous_size is the relative size of the correction before it (NaN: none).
   enum class ChordEnd { kConverged, kWorse, kSlow };
   constexpr double kMaxChordRate = 0.1;
@@ -394,7 +394,7 @@ NewtonOutcome NewtonCare::iterate_sized(const PreparedCare& care, const RiccatiS
         // A chord step that raised the residual was undone. Near the solution that is rounding
         // level; far from it (a warm start from a distant sample), a Newton step follows.
         if (end == ChordEnd::kWorse && out.residual <= tolerance) return done(true);
-        if (out.iterations > applied || end == ChordEnd::kWorse) {
+        if (out.iterations > applied) {
           // The residual of x is current; a Newton step with a fresh operator from here.
           last_step = step_relative;
           continue;

@@ -26,11 +26,10 @@ class NewtonKleinmanRiccatiSolver final : public RiccatiSolver {
       if (result.status != RiccatiStatus::kSuccess) return;
       result.rcond = schur_rcond;
     }
-    const detail::NewtonOutcome out =
-        newton_.iterate(care, s, result.X, s.max_iterations, s.residual_tolerance,
-                        /*require_small_step=*/result.warm_started,
-                        result.warm_started ? care.warm_start_lyapunov : nullptr,
-                        result.warm_started && care.warm_start_lyapunov_reused);
+    const detail::NewtonOutcome out = newton_.iterate(
+        care, s, result.X, s.max_iterations, s.residual_tolerance,
+        /*require_small_step=*/result.warm_started,
+        result.warm_started ? care.warm_start_lyapunov : nullptr, care.warm_start_lyapunov_reused);
     note_chord_rate(out.chord_rate);
     result.iterations = out.iterations;
     if (out.iterations > 0) result.rcond = out.rcond;

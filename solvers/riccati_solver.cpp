@@ -71,8 +71,9 @@ std::string shape(const Eigen::Ref<const Eigen::MatrixXd>& m) {
 // R(X) = A^T X + X A - X G X + Q for symmetric X (A^T X = (X A)^T), with ||R(X)||_1 and ||X||_1.
 // On raw column-major arrays (leading dimensions lda.., a local product buffer when the size is
 // static) so that the compiler sees no aliasing and unrolls the fixed sizes. The summation order
-// (each product entry summed over k in order, X G X summed before it is subtracted) is part of
-// the result: the Schur backend's refinement decision on CAREX 2.4 depends on its last bits.
+// (each product entry summed over k in order, X G X summed before it is subtracted) is kept as
+// it was: the Schur backend's refinement decisions compare this residual with a threshold near
+// rounding level (solvers/README.md, "Left to do").
 template <int kN>
 void care_residual_kernel(const double* a, Eigen::Index lda, const double* g, Eigen::Index ldg,
                           const double* q, Eigen::Index ldq, const double* x, Eigen::Index ldx,
@@ -331,7 +332,7 @@ bool RiccatiSolver::validate(const RiccatiProblem& p, const Eigen::MatrixXd* war
     warm_ = 0.5 * (*warm_start + warm_start->transpose());
     ac_ = p.A;
     ac_.noalias() -= g_.lazyProduct(warm_);
-    if (s.max_reused_chord_rate > 0.0 && operator_reusable_ && reusable_n_ == n &&
+    if (s.max_reused_chord_rate > 0.0 && operator_reusable_ && p_.rows() == n &&
         last_chord_rate_ <= s.max_reused_chord_rate && lyapunov_inequality_holds()) {
       warm_lyapunov_ready_ = operator_reused_ = true;
       result.warm_started = true;
@@ -340,7 +341,6 @@ bool RiccatiSolver::validate(const RiccatiProblem& p, const Eigen::MatrixXd* war
     operator_reusable_ = false;
     if (closed_loop_hurwitz()) {
       operator_reusable_ = warm_lyapunov_ready_;
-      reusable_n_ = static_cast<int>(n);
       result.warm_started = true;
       return true;
     }
@@ -383,10 +383,8 @@ bool RiccatiSolver::closed_loop_hurwitz() {
     }
     if (identity_.rows() != n) identity_ = Eigen::MatrixXd::Identity(n, n);
     if (warm_lyapunov_.solve(ac_, identity_, p_) == LyapunovStatus::kSuccess) {
-      work_.resize(n, n);
-      residual_.resize(n, n);
-      work_.noalias() = p_.lazyProduct(ac_);
-      residual_ = work_ + work_.transpose() + identity_;
+      form_lyapunov_sum();
+      residual_ += identity_;
       const double size = norm1(ac_) * norm1(p_);
       constexpr double kEps = std::numeric_limits<double>::epsilon();
       if (size <= 1e12 && norm1(residual_) + 4.0 * double(n) * kEps * size <= 0.5) {
@@ -399,12 +397,18 @@ bool RiccatiSolver::closed_loop_hurwitz() {
   return closed_loop_schur_.compute(ac_, false) && closed_loop_schur_.spectral_abscissa() < 0.0;
 }
 
-bool RiccatiSolver::lyapunov_inequality_holds() {
+void RiccatiSolver::form_lyapunov_sum() {
   const Eigen::Index n = ac_.rows();
   work_.resize(n, n);
   residual_.resize(n, n);
   work_.noalias() = p_.lazyProduct(ac_);
-  residual_ = -(work_ + work_.transpose());
+  residual_ = work_ + work_.transpose();
+}
+
+bool RiccatiSolver::lyapunov_inequality_holds() {
+  const Eigen::Index n = ac_.rows();
+  form_lyapunov_sum();
+  residual_ = -residual_;
   // Forming P Ac and the sum errs by at most about 2 (n + 2) eps ||P|| ||Ac|| in norm, and
   // Cholesky's backward error is of the same order: a margin of 8 (n + 2) eps ||P|| ||Ac|| on
   // the diagonal keeps the test a proof.

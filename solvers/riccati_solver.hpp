@@ -59,9 +59,10 @@ struct RiccatiSettings {
   // After each Newton step, up to three chord steps reuse its factorised Lyapunov operator (one
   // triangular solve each, no factorisation); they contract linearly at a rate rho measured from
   // successive corrections, and the error left after a correction C is estimated as
-  // rho / (1 - rho) ||C|| relative to ||X||. On the paper's sweep a warm start from the previous
-  // sample takes one Newton step and three chord steps (rho about 6e-4) and stays within 9e-14
-  // of the Schur solution (tests/solvers/riccati_solver_test.cpp, "backends agree").
+  // rho / (1 - rho) ||C|| relative to ||X||. With a freshly factorised operator, a warm start from
+  // the previous sample of the paper's sweep takes one Newton step and three chord steps (rho
+  // about 6e-4); with a reused one (max_reused_chord_rate), chord steps alone. The sweep stays
+  // within 1.2e-13 of the Schur solution (tests/solvers/riccati_solver_test.cpp, "backends agree").
   double predicted_error_tolerance = 1e-13;
   // Newton-Kleinman: iteration limit (a warm start from the previous sample needs 1-3).
   int max_iterations = 50;
@@ -105,8 +106,8 @@ struct RiccatiSettings {
   // Lyapunov's inequality Ac^T P + P Ac < 0 with that P (one 4 x 4 Cholesky instead of a
   // factorisation), and it is corrected by chord steps alone; a slower rate, a failed
   // inequality or a correction that does not lower the residual brings a fresh factorisation
-  // back. 0 disables the reuse. On the paper's sweep 0.005 refreshes the operator every ~9
-  // samples (measured rates grow by about 6e-4 per sample of age).
+  // back. 0 disables the reuse. On the paper's sweep 0.005 refreshes the operator about every 9
+  // samples (the rate is about 6e-4 with an operator of the same sample and grows with its age).
   double max_reused_chord_rate = 0.005;
   // Compute the closed-loop eigenvalues of A - G X. The Schur backend takes them from the stable
   // block of the Hamiltonian's Schur form when it did no refinement step (they are the same
@@ -220,6 +221,8 @@ class RiccatiSolver {
   // Lyapunov's inequality for ac_ with the P of an earlier Hurwitz test: -(Ac^T P + P Ac) > 0
   // with a margin for the rounding of forming it, by Cholesky. True proves ac_ Hurwitz.
   bool lyapunov_inequality_holds();
+  // residual_ <- Ac^T P + P Ac for ac_ and p_ (work_ holds P Ac).
+  void form_lyapunov_sum();
 
   RiccatiSettings settings_;
   // Workspace of solve() (sized on the first call for an (n, m)).
@@ -227,10 +230,9 @@ class RiccatiSolver {
   Eigen::LLT<Eigen::MatrixXd> p_llt_;
   LyapunovSolver warm_lyapunov_;
   bool warm_lyapunov_ready_ = false;
-  // warm_lyapunov_ and p_ (with p_llt_) hold a factorised operator and its P > 0 from an earlier
-  // Hurwitz test, for n = reusable_n_ (settings.max_reused_chord_rate).
+  // warm_lyapunov_ and p_ hold a factorised operator and its P > 0 from an earlier Hurwitz test,
+  // of p_'s size (settings.max_reused_chord_rate).
   bool operator_reusable_ = false, operator_reused_ = false;
-  int reusable_n_ = 0;
   double last_chord_rate_ = std::numeric_limits<double>::infinity();
   Eigen::LLT<Eigen::MatrixXd> inequality_llt_;
   Eigen::LLT<Eigen::MatrixXd> r_llt_;
