@@ -5,7 +5,7 @@
 #include <limits>
 #include <stdexcept>
 
-#include "solvers/detail/lapack.hpp"
+#include "solvers/detail/schur_swap.hpp"
 #include "solvers/detail/standard_2x2.hpp"
 
 namespace sdre {
@@ -19,9 +19,6 @@ void RealSchur::resize(int n) {
   wr_.resize(n);
   wi_.resize(n);
   ort_.resize(n);
-  work_.resize(std::max(1, n));
-  select_.assign(n, 0);
-  iwork_.assign(1, 0);
 }
 
 double RealSchur::spectral_abscissa() const {
@@ -140,24 +137,8 @@ bool RealSchur::francis_qr(bool compute_u) {
       double cs = 0, sn = 0;
       detail::standardise_2x2(H(n - 1, n - 1), H(n - 1, n), H(n, n - 1), H(n, n), wr_(n - 1),
                               wi_(n - 1), wr_(n), wi_(n), cs, sn);
-      const int first_col = compute_u ? n + 1 : nn;  // eigenvalues only: no off-block updates
-      for (int j = first_col; j < nn; ++j) {
-        const double a = H(n - 1, j), b = H(n, j);
-        H(n - 1, j) = cs * a + sn * b;
-        H(n, j) = cs * b - sn * a;
-      }
-      if (compute_u) {
-        for (int i = 0; i < n - 1; ++i) {
-          const double a = H(i, n - 1), b = H(i, n);
-          H(i, n - 1) = cs * a + sn * b;
-          H(i, n) = cs * b - sn * a;
-        }
-        for (int i = 0; i < nn; ++i) {
-          const double a = V(i, n - 1), b = V(i, n);
-          V(i, n - 1) = cs * a + sn * b;
-          V(i, n) = cs * b - sn * a;
-        }
-      }
+      // Eigenvalues only: no off-block updates.
+      if (compute_u) detail::rotate_schur_pair(h, v, nn, ld, n - 1, cs, sn);
       n -= 2;
       iter = 0;
     } else {
@@ -271,24 +252,55 @@ bool RealSchur::francis_qr(bool compute_u) {
       }
     }
   }
-  // Remove what the bulge chase left below the subdiagonal (dtrsen reads whole blocks).
+  // Remove what the bulge chase left below the subdiagonal (the swaps read whole blocks).
   for (int j = 0; j < nn; ++j)
     for (int i = j + 2; i < nn; ++i) H(i, j) = 0.0;
   return true;
 }
 
+// Moves each stable block up past the unstable blocks before it, one adjacent swap at a time
+// (the ordering of LAPACK dtrsen/dtrexc; the swaps in detail/schur_swap). A moved 2x2 block can
+// split into two real eigenvalues: the block structure is read from T's subdiagonal after
+// every swap.
 int RealSchur::reorder_stable_first() {
   const int n = n_;
-  if (n == 0) return 0;
-  for (int i = 0; i < n; ++i) select_[i] = wr_(i) < 0.0 ? 1 : 0;
-  int m = 0, info = 0;
-  double s_cond = 0, sep = 0;
-  const int lwork = std::max(1, n);
-  const int liwork = 1;
-  dtrsen_("N", "V", select_.data(), &n, t_.data(), &n, u_.data(), &n, wr_.data(), wi_.data(), &m,
-          &s_cond, &sep, work_.data(), &lwork, iwork_.data(), &liwork, &info, 1, 1);
-  if (info != 0) return -1;
-  return m;
+  double* t = t_.data();
+  auto T = [t, n](int i, int j) -> double& { return t[i + j * n]; };
+  auto block_size = [&](int i) { return (i + 1 < n && T(i + 1, i) != 0.0) ? 2 : 1; };
+  // A standardised 2x2 block has equal diagonal entries, the real part of its pair.
+  auto stable = [&](int i) { return T(i, i) < 0.0; };
+  int leading = 0;  // rows 0 .. leading-1 hold stable blocks only
+  // Each swap moves a stable block up; the bound only guards against eigenvalues so close to the
+  // axis that rounding flips their sign back and forth between swaps.
+  int swaps_left = n * n + 4;
+  while (true) {
+    int i = leading;
+    while (i < n && !stable(i)) i += block_size(i);
+    if (i >= n) break;
+    if (i == leading) {
+      leading += block_size(i);
+      continue;
+    }
+    const int before = (i - 2 >= leading && T(i - 1, i - 2) != 0.0) ? 2 : 1;
+    if (--swaps_left < 0 ||
+        !detail::swap_schur_blocks(t, u_.data(), n, n, i - before, before, block_size(i))) {
+      return -1;
+    }
+  }
+  for (int i = 0; i < n;) {
+    if (block_size(i) == 1) {
+      wr_(i) = T(i, i);
+      wi_(i) = 0.0;
+      ++i;
+      continue;
+    }
+    const double imag = std::sqrt(std::abs(T(i, i + 1))) * std::sqrt(std::abs(T(i + 1, i)));
+    wr_(i) = wr_(i + 1) = T(i, i);
+    wi_(i) = imag;
+    wi_(i + 1) = -imag;
+    i += 2;
+  }
+  return leading;
 }
 
 }  // namespace sdre

@@ -1,17 +1,16 @@
 #pragma once
 // Real Schur factorisation M = U T U^T of a small dense matrix, with the 2x2 blocks of complex
 // pairs in LAPACK's standardised form (equal diagonal, off-diagonals of opposite sign), and the
-// reordering of a chosen set of eigenvalues to the leading block (LAPACK dtrsen).
+// reordering of the stable eigenvalues to the leading block (what LAPACK dtrsen does, by the
+// same direct swaps: detail/schur_swap).
 //
-// Why not Eigen::RealSchur: it does not reorder, does not standardise its 2x2 blocks (dtrsen needs
-// them standardised) and, for the 4..8-sized matrices of an SDRE loop, spends most of its time in
-// expression overhead. The kernel here is the Householder Hessenberg reduction followed by the
-// Francis double-shift QR iteration (Wilkinson & Reinsch, EISPACK orthes/hqr2) on raw column-major
-// storage, with LAPACK's dlanv2 (ported) for the 2x2 blocks. Eigenvalues-only calls restrict the
-// updates to the active window and skip U. After the first call for a given size nothing is
-// allocated.
+// Why not Eigen::RealSchur: it does not reorder, does not standardise its 2x2 blocks and, for
+// the 4..8-sized matrices of an SDRE loop, spends most of its time in expression overhead. The
+// kernel here is the Householder Hessenberg reduction followed by the Francis double-shift QR
+// iteration (Wilkinson & Reinsch, EISPACK orthes/hqr2) on raw column-major storage, with LAPACK's
+// dlanv2 (ported) for the 2x2 blocks. Eigenvalues-only calls restrict the updates to the active
+// window and skip U. After the first call for a given size nothing is allocated.
 #include <Eigen/Core>
-#include <vector>
 
 namespace sdre {
 
@@ -26,10 +25,11 @@ class RealSchur {
   // not converge within max_iterations_per_eigenvalue * n sweeps (T, U, eigenvalues then invalid).
   bool compute(const Eigen::Ref<const Eigen::MatrixXd>& m, bool compute_u = true);
 
-  // Reorders T (and U) so that the eigenvalues with negative real part lead. Requires a previous
-  // successful compute(m, true). Returns the number of eigenvalues moved to the leading block, or
-  // -1 if dtrsen could not swap two blocks (eigenvalues too close: the reordering is
-  // ill-conditioned).
+  // Reorders T (and U) so that the eigenvalues with negative real part lead, and updates the
+  // eigenvalues to the new order. Requires a previous successful compute(m, true). Returns the
+  // number of eigenvalues in the leading block, or -1 if two blocks could not be swapped stably
+  // (eigenvalues too close: the reordering is ill-conditioned); T and U are then still a Schur
+  // factorisation, partly reordered.
   int reorder_stable_first();
 
   int size() const { return n_; }
@@ -51,8 +51,7 @@ class RealSchur {
   int n_ = -1;
   int sweeps_ = 0;
   Eigen::MatrixXd t_, u_;
-  Eigen::VectorXd wr_, wi_, ort_, work_;
-  std::vector<int> select_, iwork_;
+  Eigen::VectorXd wr_, wi_, ort_;
 };
 
 }  // namespace sdre

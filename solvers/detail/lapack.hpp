@@ -1,7 +1,8 @@
 #pragma once
 // The LAPACK routines the solvers call, declared with the Fortran calling convention of Debian's
 // reference liblapack: every argument by pointer, LOGICAL as a 4-byte int, and the hidden lengths
-// of CHARACTER arguments appended as size_t. Only solvers/ includes this header.
+// of CHARACTER arguments appended as size_t. Only solvers/ and the tests that use LAPACK as the
+// reference of a port (dtrsen, dtrexc, dgebal, dlanv2) include this header.
 #include <cstddef>
 
 extern "C" {
@@ -10,6 +11,9 @@ void dtrsen_(const char* job, const char* compq, const int* select, const int* n
              const int* ldt, double* q, const int* ldq, double* wr, double* wi, int* m, double* s,
              double* sep, double* work, const int* lwork, int* iwork, const int* liwork, int* info,
              std::size_t job_len, std::size_t compq_len);
+// Moves the diagonal block of a real Schur form at row ifst to row ilst by adjacent swaps.
+void dtrexc_(const char* compq, const int* n, double* t, const int* ldt, double* q, const int* ldq,
+             int* ifst, int* ilst, double* work, int* info, std::size_t compq_len);
 // Solves op(A) X + isgn X op(B) = scale C for quasi-triangular A and B.
 void dtrsyl_(const char* trana, const char* tranb, const int* isgn, const int* m, const int* n,
              const double* a, const int* lda, const double* b, const int* ldb, double* c,
