@@ -7,8 +7,59 @@
 
 #include "solvers/detail/schur_swap.hpp"
 #include "solvers/detail/standard_2x2.hpp"
+#include "solvers/detail/static_size.hpp"
 
 namespace sdre {
+
+namespace {
+
+// The double-shift bulge chase's reflector in EISPACK hqr2's form: with (x, y, z) = w / s and
+// (q, r) = w[1..2] / w[0], P v = v - t (x, y, z) where t = v0 + q v1 + r v2 for rows, and
+// t = x v0 + y v1 + z v2 with updates (1, q, r) for columns. The row form acts on `count`
+// columns of three rows of a column-major matrix (stride ld); the column form on `count` rows
+// of three columns. The 2-row/column forms are the last reflector of a sweep (r = 0).
+void reflect_rows3(double* __restrict row0, int ld, int count, double x, double y, double z,
+                   double q, double r) {
+  for (int j = 0; j < count; ++j) {
+    double* c = row0 + j * ld;
+    double t = c[0] + q * c[1];
+    t += r * c[2];
+    c[2] -= t * z;
+    c[0] -= t * x;
+    c[1] -= t * y;
+  }
+}
+
+void reflect_rows2(double* __restrict row0, int ld, int count, double x, double y, double q) {
+  for (int j = 0; j < count; ++j) {
+    double* c = row0 + j * ld;
+    const double t = c[0] + q * c[1];
+    c[0] -= t * x;
+    c[1] -= t * y;
+  }
+}
+
+void reflect_columns3(double* __restrict c0, double* __restrict c1, double* __restrict c2,
+                      int count, double x, double y, double z, double q, double r) {
+  for (int i = 0; i < count; ++i) {
+    double t = x * c0[i] + y * c1[i];
+    t += z * c2[i];
+    c2[i] -= t * r;
+    c0[i] -= t;
+    c1[i] -= t * q;
+  }
+}
+
+void reflect_columns2(double* __restrict c0, double* __restrict c1, int count, double x, double y,
+                      double q) {
+  for (int i = 0; i < count; ++i) {
+    const double t = x * c0[i] + y * c1[i];
+    c0[i] -= t;
+    c1[i] -= t * q;
+  }
+}
+
+}  // namespace
 
 void RealSchur::resize(int n) {
   if (n < 0) throw std::invalid_argument("RealSchur: size must be >= 0, got " + std::to_string(n));
@@ -33,16 +84,21 @@ bool RealSchur::compute(const Eigen::Ref<const Eigen::MatrixXd>& m, bool compute
   t_ = m;
   sweeps_ = 0;
   if (n_ == 0) return true;
-  hessenberg(compute_u);
+  // A fixed size helps the Hessenberg reduction (8.3k instead of 11.6k instructions on the
+  // paper's 8 x 8 Hamiltonian) but not the QR iteration, whose loops start at the bulge.
+  detail::with_static_size<4, 6, 8>(
+      n_, [&](auto size) { hessenberg<decltype(size)::value>(compute_u); });
   return francis_qr(compute_u);
 }
 
 // Householder reduction to upper Hessenberg form (EISPACK orthes/ortran), U accumulated.
+// kN > 0: the size, known at compile time (detail/static_size.hpp).
+template <int kN>
 void RealSchur::hessenberg(bool compute_u) {
-  const int n = n_;
-  double* h = t_.data();
+  const int n = kN > 0 ? kN : n_;
+  double* __restrict h = t_.data();
   const int ld = n;
-  auto H = [h, ld](int i, int j) -> double& { return h[i + j * ld]; };
+  auto H = [=](int i, int j) -> double& { return h[i + j * ld]; };
   const int high = n - 1;
   for (int m = 1; m <= high - 1; ++m) {
     double scale = 0.0;
@@ -77,8 +133,8 @@ void RealSchur::hessenberg(bool compute_u) {
   }
   if (compute_u) {
     u_.setIdentity();
-    double* v = u_.data();
-    auto V = [v, ld](int i, int j) -> double& { return v[i + j * ld]; };
+    double* __restrict v = u_.data();
+    auto V = [=](int i, int j) -> double& { return v[i + j * ld]; };
     for (int m = high - 1; m >= 1; --m) {
       if (H(m, m - 1) == 0.0) continue;
       for (int i = m + 1; i <= high; ++i) ort_(i) = H(i, m - 1);
@@ -99,9 +155,9 @@ void RealSchur::hessenberg(bool compute_u) {
 // blocks standardised as LAPACK dlahqr does (dlanv2, in detail/standard_2x2).
 bool RealSchur::francis_qr(bool compute_u) {
   const int nn = n_;
-  const int ld = n_;
-  double* h = t_.data();
-  double* v = u_.data();
+  const int ld = nn;
+  double* __restrict h = t_.data();
+  double* __restrict v = u_.data();
   auto H = [h, ld](int i, int j) -> double& { return h[i + j * ld]; };
   auto V = [v, ld](int i, int j) -> double& { return v[i + j * ld]; };
   const double eps = std::numeric_limits<double>::epsilon();
@@ -201,9 +257,12 @@ bool RealSchur::francis_qr(bool compute_u) {
           r = notlast ? H(k + 2, k - 1) : 0.0;
           x = std::abs(p) + std::abs(q) + std::abs(r);
           if (x == 0.0) continue;
-          p /= x;
-          q /= x;
-          r /= x;
+          // Reciprocals: the divisions sit on the sweep's critical path, one reflector after
+          // the other (three divisions per reflector instead of eight).
+          const double inv_x = 1.0 / x;
+          p *= inv_x;
+          q *= inv_x;
+          r *= inv_x;
         }
         s = std::sqrt(p * p + q * q + r * r);
         if (p < 0) s = -s;
@@ -214,40 +273,26 @@ bool RealSchur::francis_qr(bool compute_u) {
           H(k, k - 1) = -H(k, k - 1);
         }
         p += s;
-        x = p / s;
-        y = q / s;
-        z = r / s;
-        q /= p;
-        r /= p;
-        for (int j = k; j < row_end; ++j) {
-          double t = H(k, j) + q * H(k + 1, j);
-          if (notlast) {
-            t += r * H(k + 2, j);
-            H(k + 2, j) -= t * z;
-          }
-          H(k, j) -= t * x;
-          H(k + 1, j) -= t * y;
-        }
+        const double inv_s = 1.0 / s, inv_p = 1.0 / p;
+        x = p * inv_s;
+        y = q * inv_s;
+        z = r * inv_s;
+        q *= inv_p;
+        r *= inv_p;
+        // H <- P H P with P = I - w w^T / (w^T w / 2), w = (p + s, q, r): rows k .. k+2 (to the
+        // right), columns k .. k+2 (above), and U's columns. Split by reflector length so that
+        // each loop is branch-free over pointers that cannot alias.
         const int col_end = std::min(n, k + 3);
-        for (int i = col_begin; i <= col_end; ++i) {
-          double t = x * H(i, k) + y * H(i, k + 1);
-          if (notlast) {
-            t += z * H(i, k + 2);
-            H(i, k + 2) -= t * r;
-          }
-          H(i, k) -= t;
-          H(i, k + 1) -= t * q;
-        }
-        if (compute_u) {
-          for (int i = 0; i < nn; ++i) {
-            double t = x * V(i, k) + y * V(i, k + 1);
-            if (notlast) {
-              t += z * V(i, k + 2);
-              V(i, k + 2) -= t * r;
-            }
-            V(i, k) -= t;
-            V(i, k + 1) -= t * q;
-          }
+        if (notlast) {
+          reflect_rows3(&H(k, k), ld, row_end - k, x, y, z, q, r);
+          reflect_columns3(&H(col_begin, k), &H(col_begin, k + 1), &H(col_begin, k + 2),
+                           col_end + 1 - col_begin, x, y, z, q, r);
+          if (compute_u) reflect_columns3(&V(0, k), &V(0, k + 1), &V(0, k + 2), nn, x, y, z, q, r);
+        } else {
+          reflect_rows2(&H(k, k), ld, row_end - k, x, y, q);
+          reflect_columns2(&H(col_begin, k), &H(col_begin, k + 1), col_end + 1 - col_begin, x, y,
+                           q);
+          if (compute_u) reflect_columns2(&V(0, k), &V(0, k + 1), nn, x, y, q);
         }
       }
     }

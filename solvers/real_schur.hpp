@@ -46,6 +46,7 @@ class RealSchur {
   int max_iterations_per_eigenvalue = 40;  // LAPACK dlahqr uses 30 per eigenvalue (ITMAX)
 
  private:
+  template <int kN>
   void hessenberg(bool compute_u);
   bool francis_qr(bool compute_u);
   int n_ = -1;
