@@ -53,6 +53,10 @@ find_package(nlohmann_json 3.11 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 
+include(GNUInstallDirs)
+find_library(SLICOT_LIBRARY slicot REQUIRED)
+include(cmake/sdreLinkDeps.cmake)  # sdre_run_deps, sdre_yaml, sdre_slicot: static or shared
+
 # Debian's matplotlib/numpy import only under the system interpreter, not the one on PATH.
 set(SDRE_SYSTEM_PYTHON /usr/bin/python3 CACHE FILEPATH "Python with Debian's numpy, scipy, matplotlib")
 
@@ -68,6 +72,7 @@ configure_file(cmake/version.hpp.in ${CMAKE_BINARY_DIR}/generated/sdre/version.h
 function(sdre_folder_library name folder)
   file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/${folder}/*.cpp)
   list(FILTER sources EXCLUDE REGEX "/cli/main\\.cpp$")
+  list(FILTER sources EXCLUDE REGEX "/solvers/plugins/")  # the plugins below
   add_library(${name} STATIC ${sources})
   target_include_directories(${name} PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}>
                                             $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/generated>)
@@ -77,9 +82,37 @@ endfunction()
 
 sdre_folder_library(sdre_solvers solvers)
 target_link_libraries(sdre_solvers PUBLIC Eigen3::Eigen
-  PRIVATE LAPACK::LAPACK SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense
-          SUNDIALS::sunlinsoldense PkgConfig::IPOPT ${NLOPT_LIBRARIES} Threads::Threads)
-target_include_directories(sdre_solvers PRIVATE ${NLOPT_INCLUDE_DIRS})
+  PRIVATE $<BUILD_INTERFACE:sdre_run_deps>
+          "$<INSTALL_INTERFACE:LAPACK::LAPACK;SUNDIALS::cvode;SUNDIALS::nvecserial;SUNDIALS::sunmatrixdense;SUNDIALS::sunlinsoldense>"
+          Threads::Threads ${CMAKE_DL_LIBS})
+# Where solvers/plugin.cpp looks for the plugins (rules 2 and 3 of solvers/plugin.hpp), and the
+# versions of the libraries in them (solvers/library_versions.cpp).
+set_property(SOURCE ${CMAKE_SOURCE_DIR}/solvers/plugin.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+             SDRE_PLUGIN_RELATIVE_DIR="${SDRE_PLUGIN_RELATIVE_DIR}"
+             SDRE_PLUGIN_INSTALL_DIR="${CMAKE_INSTALL_FULL_LIBDIR}/sdre")
+set_property(SOURCE ${CMAKE_SOURCE_DIR}/solvers/library_versions.cpp APPEND PROPERTY
+             COMPILE_DEFINITIONS SDRE_IPOPT_VERSION="${IPOPT_VERSION}"
+                                 SDRE_NLOPT_VERSION="${NLOPT_VERSION}")
+
+# The plugins (solvers/plugin.hpp): Ipopt and NLopt, loaded by the programs only when a command
+# needs them. In the build tree they sit where an install puts them relative to bin/, so that
+# build/bin/* and PREFIX/bin/* find them by the same rule.
+function(sdre_plugin name source)
+  add_library(${name} MODULE ${CMAKE_SOURCE_DIR}/${source})
+  target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
+  target_link_libraries(${name} PRIVATE Eigen3::Eigen sdre_warnings)
+  set_target_properties(${name} PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${SDRE_PLUGIN_BUILD_DIR}
+                                           CXX_VISIBILITY_PRESET hidden)
+  if(NOT SDRE_SANITIZE AND NOT SDRE_FUZZ)  # clang's sanitizer runtimes resolve at exe link
+    target_link_options(${name} PRIVATE -Wl,-z,defs)
+  endif()
+  add_dependencies(sdre_solvers ${name})  # whatever links the solvers can open it
+endfunction()
+sdre_plugin(sdre_ipopt solvers/plugins/ipopt_plugin.cpp)
+target_link_libraries(sdre_ipopt PRIVATE PkgConfig::IPOPT)
+sdre_plugin(sdre_nlopt solvers/plugins/nlopt_plugin.cpp)
+target_link_libraries(sdre_nlopt PRIVATE ${NLOPT_LIBRARIES})
+target_include_directories(sdre_nlopt PRIVATE ${NLOPT_INCLUDE_DIRS})
 
 sdre_folder_library(sdre_core core)
 target_link_libraries(sdre_core PUBLIC sdre_solvers Eigen3::Eigen)
@@ -90,14 +123,16 @@ target_compile_definitions(sdre_analysis PRIVATE SDRE_SYSTEM_PYTHON="${SDRE_SYST
                                                  SDRE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 sdre_folder_library(sdre_experiments experiments)
-target_link_libraries(sdre_experiments PUBLIC sdre_analysis yaml-cpp nlohmann_json::nlohmann_json
-                                              CLI11::CLI11 Threads::Threads)
+target_link_libraries(sdre_experiments PUBLIC sdre_analysis $<BUILD_INTERFACE:sdre_yaml>
+                                              $<INSTALL_INTERFACE:yaml-cpp>
+                                              nlohmann_json::nlohmann_json CLI11::CLI11
+                                              Threads::Threads)
 # SLICOT (libslicot-dev): the SB02MD baseline of `sdre bench riccati`, nothing else.
 # An imported target (sdreConfig.cmake recreates it) keeps absolute paths out of the export.
-find_library(SLICOT_LIBRARY slicot REQUIRED)
 add_library(SLICOT::SLICOT UNKNOWN IMPORTED)
 set_target_properties(SLICOT::SLICOT PROPERTIES IMPORTED_LOCATION ${SLICOT_LIBRARY})
-target_link_libraries(sdre_experiments PRIVATE SLICOT::SLICOT LAPACK::LAPACK)
+target_link_libraries(sdre_experiments PRIVATE $<BUILD_INTERFACE:sdre_slicot>
+                                               "$<INSTALL_INTERFACE:SLICOT::SLICOT;LAPACK::LAPACK>")
 
 add_library(sdre INTERFACE)
 target_link_libraries(sdre INTERFACE sdre_experiments)

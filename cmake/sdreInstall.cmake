@@ -3,6 +3,7 @@
 #   P/include/sdre/{core,solvers,analysis,experiments}/*.hpp and P/include/sdre/sdre/version.hpp:
 #       the layout the code includes them with (#include "core/arm_model.hpp"), under include/sdre
 #   P/bin/sdre
+#   P/lib/sdre/libsdre_{ipopt,nlopt}.so: the plugins (solvers/plugin.hpp), opened on first use
 #   P/share/sdre/{plots,data,experiments}: what the reports and the commands read at run time
 #       (found by analysis/resources.hpp), and a revision stamp
 #   P/lib/cmake/sdre: the package, so that another project can
@@ -39,6 +40,8 @@ install(TARGETS sdre_solvers sdre_core sdre_analysis sdre_experiments sdre
 install(FILES ${CMAKE_BINARY_DIR}/generated/sdre/version.hpp
         DESTINATION ${SDRE_INSTALL_INCLUDEDIR}/sdre)
 install(TARGETS sdre_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# The plugins (solvers/plugin.hpp), where bin/sdre and the configured install dir look for them.
+install(TARGETS sdre_ipopt sdre_nlopt LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/sdre)
 
 install(DIRECTORY ${CMAKE_SOURCE_DIR}/analysis/plots/ DESTINATION ${SDRE_INSTALL_SHAREDIR}/plots
         FILES_MATCHING PATTERN "*.py" PATTERN "*.md" PATTERN "__pycache__" EXCLUDE)

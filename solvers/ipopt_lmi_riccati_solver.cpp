@@ -302,6 +302,7 @@ class IpoptLmiRiccatiSolver final : public RiccatiSolver {
 
 namespace detail {
 std::unique_ptr<RiccatiSolver> make_ipopt_lmi_riccati_solver(const RiccatiSettings& settings) {
+  require_ipopt();  // a missing plugin is an error at creation, not at the first sample
   return std::make_unique<IpoptLmiRiccatiSolver>(settings);
 }
 }  // namespace detail

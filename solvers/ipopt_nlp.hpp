@@ -1,6 +1,9 @@
 #pragma once
-// The one place sdre touches Ipopt (3.11.9, MUMPS only): a small dense-callback NLP interface and
+// sdre's interface to Ipopt (3.11.9, MUMPS only): a small dense-callback NLP interface and
 // solve_with_ipopt(), used by the ipopt-lmi Riccati backend, the LMI margin and the box search.
+// Ipopt itself is touched in one place, the plugin libsdre_ipopt.so (solvers/plugins/
+// ipopt_plugin.cpp), opened on the first call of a function below (solvers/plugin.hpp); each of
+// them throws sdre::PluginError when the plugin cannot be loaded.
 //
 //     minimise f(x)  s.t.  g_l <= g(x) <= g_u,  x_l <= x <= x_u   (bounds of +-1e19 mean none)
 //
@@ -83,6 +86,9 @@ struct IpoptOutcome {
   double kkt_error = 0.0;
   std::string callback_error;  // what the first throwing callback said; empty if none threw
 };
+
+// Loads the Ipopt plugin now, so that a command that will need it fails before it starts work.
+void require_ipopt();
 
 // Solves nlp with Ipopt (linear_solver mumps, print_level 0, sb yes), serialised process-wide.
 // Never throws for a numerical outcome; throws std::invalid_argument for inconsistent sizes.

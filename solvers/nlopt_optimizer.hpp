@@ -1,6 +1,8 @@
 #pragma once
-// NloptOptimizer: NLopt 2.7.1 behind a small interface that knows vectors and callbacks (the only
-// file that includes nlopt.hpp).
+// NloptOptimizer: NLopt 2.7.1 behind a small interface that knows vectors and callbacks. NLopt
+// itself is in the plugin libsdre_nlopt.so (solvers/plugins/nlopt_plugin.cpp, the only file that
+// includes nlopt.hpp), opened on first use (solvers/plugin.hpp): nlopt_check_algorithm,
+// nlopt_derivative_free_algorithms and nlopt_minimize throw sdre::PluginError when it cannot be.
 //
 // A problem is a box lower ≤ x ≤ upper, a derivative-free objective f(x) and m inequality
 // constraints c(x) ≤ 0 computed together by one callback (one expensive simulation gives both).

@@ -5,6 +5,7 @@
 
 #include "experiments/cli/commands.hpp"
 #include "sdre/version.hpp"
+#include "solvers/plugin.hpp"
 
 int main(int argc, char** argv) {
   try {  // also around the set-up: building the command line allocates
@@ -26,6 +27,9 @@ int main(int argc, char** argv) {
   } catch (const std::invalid_argument& e) {
     std::cerr << "sdre: error: " << e.what() << "\n";
     return 2;
+  } catch (const sdre::PluginError& e) {  // an incomplete build or install, in words
+    std::cerr << "sdre: error: " << e.what() << "\n";
+    return 1;
   } catch (const sdre::cli::CommandFailure& e) {
     std::cerr << "sdre: failed: " << e.what() << "\n";
     return 1;

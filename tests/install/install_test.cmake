@@ -20,7 +20,8 @@ if(STEP STREQUAL "install")
   file(REMOVE_RECURSE ${WORK_DIR})
   run(${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${PREFIX})
   foreach(f bin/sdre include/sdre/core/arm_model.hpp include/sdre/sdre/version.hpp
-            lib/libsdre_solvers.a lib/libsdre_experiments.a lib/cmake/sdre/sdreConfig.cmake
+            lib/libsdre_solvers.a lib/libsdre_experiments.a lib/sdre/libsdre_ipopt.so
+            lib/sdre/libsdre_nlopt.so lib/cmake/sdre/sdreConfig.cmake
             lib/cmake/sdre/sdreConfigVersion.cmake lib/cmake/sdre/sdreTargets.cmake
             share/sdre/revision share/sdre/plots/run_report.py share/sdre/plots/report_common.py
             share/sdre/data/arms/nakayama2015-printed.yaml

@@ -1,6 +1,7 @@
 // A program built against an installed sdre (tests/install): the paper's arm through the
-// operating point and the bilinear model, the CARE at the operating point solved by two backends
-// of the registry and checked, and the shipped files found in the install's share tree.
+// operating point and the bilinear model, the CARE at the operating point solved by the backends
+// of the registry and checked (ipopt-lmi through the installed plugin), and the shipped files
+// found in the install's share tree.
 // Usage: sdre_consumer SHARE_DIR, where SHARE_DIR is the share/sdre the files must come from.
 #include <cstdlib>
 #include <filesystem>
@@ -75,6 +76,15 @@ int main(int argc, char** argv) {
             std::string(backend) + ": residual " + scientific(result.residual) +
                 " < 1e-10, X symmetric, A - B K Hurwitz");
     }
+
+    // The Ipopt plugin, found in PREFIX/lib/sdre from PREFIX/bin (solvers/plugin.hpp, rule 2).
+    const sdre::RiccatiResult schur =
+        sdre::make_riccati_solver("schur")->solve({model.a(), model.e(), q, r});
+    const sdre::RiccatiResult lmi =
+        sdre::make_riccati_solver("ipopt-lmi")->solve({model.a(), model.e(), q, r});
+    const double difference = (lmi.X - schur.X).norm() / schur.X.norm();
+    check(lmi.ok() && difference < 1e-6, "ipopt-lmi (the installed Ipopt plugin): X within " +
+                                             scientific(difference) + " of schur's");
 
     bool threw = false;
     try {
