@@ -151,9 +151,12 @@ struct BenchOptions {
   bool json = false;
   int repetitions = 5;
   int samples = 2000;
-  std::string data;        // --problem; the shipped problem (analysis/resources.hpp) by default
-  std::string data_error;  // why the shipped problem was not found, when data is empty
+  std::string data;  // --problem; empty: the shipped problem (analysis/resources.hpp)
 };
+
+// The shipped sweep, looked up only when a benchmark runs: every `sdre` command builds this
+// command line, and the lookup's file-system probes would be paid by all of them.
+constexpr const char* kShippedProblem = "data/benchmarks/nakayama2015-printed-sdre.json";
 
 // Forward errors ||X - X_exact||_F / ||X_exact||_F on the CAREX closed-form cases, with the
 // matrices (solvers/carex_table.py adds SciPy and prints the table).
@@ -216,8 +219,13 @@ void run_bench(const BenchOptions& o) {
   }
   if (o.repetitions < 1) throw std::invalid_argument("--repetitions must be >= 1");
   if (o.samples < 2) throw std::invalid_argument("--samples must be >= 2");
-  if (o.data.empty()) throw std::invalid_argument(o.data_error + " (or pass --problem FILE)");
-  const Series sweep = paper_sweep(o.data, o.samples);
+  std::string data = o.data;
+  if (data.empty()) {
+    const ResourceLookup problem = locate_resource(kShippedProblem);
+    if (!problem) throw std::invalid_argument(problem.error + " (or pass --problem FILE)");
+    data = problem.path;
+  }
+  const Series sweep = paper_sweep(data, o.samples);
   nlohmann::json cases = nlohmann::json::array();
   double slicot_us = 0.0;
   cases.push_back(time_sb02md(sweep, o.repetitions, &slicot_us));
@@ -258,7 +266,7 @@ void run_bench(const BenchOptions& o) {
   }
   nlohmann::json out;
   out["benchmark"] = "riccati";
-  out["problem"] = o.data;
+  out["problem"] = data;
   out["samples"] = o.samples;
   out["repetitions"] = o.repetitions;
   out["settings"] =
@@ -291,9 +299,6 @@ void run_bench(const BenchOptions& o) {
 
 void add_bench_command(CLI::App& app) {
   auto o = std::make_shared<BenchOptions>();
-  const ResourceLookup problem = locate_resource("data/benchmarks/nakayama2015-printed-sdre.json");
-  o->data = problem.path;
-  o->data_error = problem.error;
   CLI::App* bench = app.add_subcommand("bench", "Benchmarks: riccati, carex");
   bench->add_option("what", o->what, "Which benchmark: riccati (timings), carex (accuracy)")
       ->required();
@@ -301,7 +306,9 @@ void add_bench_command(CLI::App& app) {
   bench->add_option("--repetitions", o->repetitions, "Timed sweeps after one warm-up")
       ->capture_default_str();
   bench->add_option("--samples", o->samples, "dq2 samples of the sweep")->capture_default_str();
-  bench->add_option("--problem", o->data, "Benchmark problem file")->capture_default_str();
+  bench->add_option(
+      "--problem", o->data,
+      std::string("Benchmark problem file (default: the shipped ") + kShippedProblem + ")");
   bench->callback([o] { run_bench(*o); });
 }
 
