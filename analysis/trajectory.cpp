@@ -5,9 +5,9 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <stdexcept>
 #include <system_error>
+#include <utility>
 
 namespace sdre {
 
@@ -22,60 +22,123 @@ void append_double(std::string& out, double value) {
 void append_columns(std::string& out, const char* name, int count) {
   for (int i = 1; i <= count; ++i) out += std::string(",") + name + "_" + std::to_string(i);
 }
-}  // namespace
 
-std::string Trajectory::csv() const {
-  std::string out = "t";
-  append_columns(out, "dq", joints);
-  append_columns(out, "dqdot", joints);
-  append_columns(out, "u", tendons);
-  append_columns(out, "l", tendons);
-  append_columns(out, "tension", tendons);
-  out += ",V,solve_us,fallback,residual,iterations";
-  out += has_certificate ? ",Vdot,xDx,lambda_max\n" : "\n";
-  out.reserve(out.size() +
-              samples.size() * static_cast<std::size_t>(24 * (2 * joints + 3 * tendons + 6)));
-  for (const TrajectorySample& s : samples) {
-    append_double(out, s.t);
-    for (const Eigen::VectorXd* v : {&s.x, &s.u, &s.elongation, &s.tension}) {
-      for (Eigen::Index i = 0; i < v->size(); ++i) {
-        out += ',';
-        append_double(out, (*v)[i]);
-      }
+// Bytes a row takes, about: 24 per number.
+std::size_t row_estimate(const Trajectory& t) {
+  return 24 * static_cast<std::size_t>(2 * t.joints + 3 * t.tendons + 6);
+}
+
+// One sample's row of csv().
+void append_row(std::string& out, const TrajectorySample& s, bool certificate) {
+  append_double(out, s.t);
+  for (const Eigen::VectorXd* v : {&s.x, &s.u, &s.elongation, &s.tension}) {
+    for (Eigen::Index i = 0; i < v->size(); ++i) {
+      out += ',';
+      append_double(out, (*v)[i]);
     }
-    for (double value : {s.lyapunov, s.solve_us}) {
+  }
+  for (double value : {s.lyapunov, s.solve_us}) {
+    out += ',';
+    append_double(out, value);
+  }
+  out += s.fallback ? ",1," : ",0,";
+  append_double(out, s.residual);
+  out += ',';
+  out += std::to_string(s.iterations);
+  if (certificate) {
+    for (double value : {s.vdot, s.xdx, s.lambda_max}) {
       out += ',';
       append_double(out, value);
     }
-    out += s.fallback ? ",1," : ",0,";
-    append_double(out, s.residual);
-    out += ',' + std::to_string(s.iterations);
-    if (has_certificate) {
-      for (double value : {s.vdot, s.xdx, s.lambda_max}) {
-        out += ',';
-        append_double(out, value);
-      }
-    }
-    out += '\n';
   }
+  out += '\n';
+}
+
+std::string csv_header(const Trajectory& t) {
+  std::string out = "t";
+  append_columns(out, "dq", t.joints);
+  append_columns(out, "dqdot", t.joints);
+  append_columns(out, "u", t.tendons);
+  append_columns(out, "l", t.tendons);
+  append_columns(out, "tension", t.tendons);
+  out += ",V,solve_us,fallback,residual,iterations";
+  out += t.has_certificate ? ",Vdot,xDx,lambda_max\n" : "\n";
   return out;
 }
 
-void write_file_atomically(const std::string& path, const std::string& text) {
-  const std::filesystem::path target(path);
-  const std::filesystem::path temporary = target.string() + ".tmp";
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    if (!out) {
-      throw std::runtime_error(path + ": cannot be written (" + std::strerror(errno) + ")");
+// `path`.tmp written in pieces, then renamed over `path`; removed if not committed.
+class AtomicFile {
+ public:
+  explicit AtomicFile(std::string path)
+      : path_(std::move(path)),
+        temporary_(path_ + ".tmp"),
+        file_(std::fopen(temporary_.c_str(), "wb")) {
+    if (file_ == nullptr) {
+      throw std::runtime_error(path_ + ": cannot be written (" + std::strerror(errno) + ")");
     }
-    out << text;
-    out.flush();
-    if (!out) throw std::runtime_error(path + ": write failed (disk full?)");
   }
-  std::error_code ec;
-  std::filesystem::rename(temporary, target, ec);
-  if (ec) throw std::runtime_error(path + ": cannot be written (" + ec.message() + ")");
+  ~AtomicFile() {
+    if (file_ == nullptr) return;
+    std::fclose(file_);
+    std::remove(temporary_.c_str());
+  }
+  AtomicFile(const AtomicFile&) = delete;
+  AtomicFile& operator=(const AtomicFile&) = delete;
+
+  void write(const std::string& text) {
+    if (std::fwrite(text.data(), 1, text.size(), file_) != text.size()) {
+      throw std::runtime_error(path_ + ": write failed (disk full?)");
+    }
+  }
+  void commit() {
+    const bool ok = std::fflush(file_) == 0 && std::ferror(file_) == 0;
+    const bool closed = std::fclose(file_) == 0;
+    file_ = nullptr;
+    if (!ok || !closed) {
+      std::remove(temporary_.c_str());
+      throw std::runtime_error(path_ + ": write failed (disk full?)");
+    }
+    std::error_code ec;
+    std::filesystem::rename(temporary_, path_, ec);
+    if (ec) throw std::runtime_error(path_ + ": cannot be written (" + ec.message() + ")");
+  }
+
+ private:
+  std::string path_;
+  std::string temporary_;
+  std::FILE* file_;
+};
+
+constexpr std::size_t kCsvBlock = 64 * 1024;
+
+}  // namespace
+
+std::string Trajectory::csv() const {
+  std::string out = csv_header(*this);
+  out.reserve(out.size() + samples.size() * row_estimate(*this));
+  for (const TrajectorySample& s : samples) append_row(out, s, has_certificate);
+  return out;
+}
+
+void Trajectory::write_csv(const std::string& path) const {
+  AtomicFile file(path);
+  std::string block = csv_header(*this);
+  block.reserve(kCsvBlock + 2 * row_estimate(*this));
+  for (const TrajectorySample& s : samples) {
+    append_row(block, s, has_certificate);
+    if (block.size() >= kCsvBlock) {
+      file.write(block);
+      block.clear();
+    }
+  }
+  file.write(block);
+  file.commit();
+}
+
+void write_file_atomically(const std::string& path, const std::string& text) {
+  AtomicFile file(path);
+  file.write(text);
+  file.commit();
 }
 
 }  // namespace sdre

@@ -36,6 +36,10 @@ struct Trajectory {
   // solve_us, fallback, residual, iterations (and Vdot, xDx, lambda_max with the certificate);
   // doubles with 17 significant digits (round trip).
   std::string csv() const;
+  // Writes csv() to `path` as write_file_atomically() does, formatted and written in blocks of
+  // 64 KiB rather than built whole: a 1 s run's CSV is 0.5 MB, and a buffer that size costs its
+  // page faults and cache misses on top of the formatting (issue 4).
+  void write_csv(const std::string& path) const;
 };
 
 // Writes `text` to `path` atomically (a temporary file in the same directory, then rename), so a

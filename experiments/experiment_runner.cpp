@@ -139,9 +139,9 @@ ControllerRun run_controller(const ExperimentConfig& config, const ExperimentSet
     sample.t = t;
     sample.x = x;
     sample.u = control.u;
-    const TendonState tendons = arm.tendon_state(op.q + x.head(nj), op.theta + control.u);
-    sample.elongation = tendons.elongation;
-    sample.tension = tendons.tension;
+    TendonState tendons = arm.tendon_state(op.q + x.head(nj), op.theta + control.u);
+    sample.elongation = std::move(tendons.elongation);
+    sample.tension = std::move(tendons.tension);
     for (TendonRegime regime : tendons.regime) {
       sample.slack_tendons += regime == TendonRegime::kSlack || regime == TendonRegime::kClipped;
       sample.out_of_range_tendons +=

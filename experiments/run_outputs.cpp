@@ -102,7 +102,7 @@ nlohmann::json write_run_outputs(const std::string& dir, const ExperimentConfig&
   for (const ControllerRun& run : runs) {
     const fs::path sub = fs::path(dir) / run.config.name;
     fs::create_directories(sub);
-    write_file_atomically((sub / "trajectory.csv").string(), run.trajectory.csv());
+    run.trajectory.write_csv((sub / "trajectory.csv").string());
   }
   nlohmann::json summary = run_summary(config, runs, status, reason);
   write_file_atomically((fs::path(dir) / "summary.json").string(), summary.dump(2) + "\n");

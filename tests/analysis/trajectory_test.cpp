@@ -1,0 +1,71 @@
+// analysis/trajectory: Trajectory::write_csv() writes the bytes of csv(), atomically.
+#include "analysis/trajectory.hpp"
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+#include "tests/support/temp_files.hpp"
+
+namespace {
+
+// Awkward numbers: negative zero, subnormals, NaN and infinities, large and tiny.
+sdre::TrajectorySample sample(int k, bool certificate) {
+  sdre::TrajectorySample s;
+  const double v = std::sin(0.7 * k) * std::pow(10.0, (k % 41) - 20);
+  s.t = 0.001 * k;
+  s.x = Eigen::Vector4d(v, -v, k % 7 == 0 ? -0.0 : 1.0 / (k + 3), 4.9e-324 * (k % 3));
+  s.u = Eigen::VectorXd::Constant(6, v * 1e-3);
+  s.elongation = Eigen::VectorXd::LinSpaced(6, -v, v);
+  s.tension = Eigen::VectorXd::Constant(
+      6, k % 11 == 0 ? std::numeric_limits<double>::infinity() : 600.0 + v);
+  s.lyapunov = std::exp(-0.01 * k);
+  s.solve_us = 2.5 + k;
+  s.residual = k % 13 == 0 ? std::numeric_limits<double>::quiet_NaN() : 1e-17 * k;
+  s.iterations = k % 9;
+  s.fallback = k % 17 == 0;
+  if (certificate) s.vdot = s.xdx = s.lambda_max = -v;
+  return s;
+}
+
+std::string read(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+}  // namespace
+
+TEST_CASE("trajectory: write_csv writes csv() byte for byte, in blocks", "[csv]") {
+  const sdre::test::TempDir dir;
+  for (const bool certificate : {false, true}) {
+    // 0 rows, one row, and enough rows for several 64 KiB blocks.
+    for (const int samples : {0, 1, 3000}) {
+      sdre::Trajectory t;
+      t.joints = 2;
+      t.tendons = 6;
+      t.has_certificate = certificate;
+      for (int k = 0; k < samples; ++k) t.samples.push_back(sample(k, certificate));
+      const std::string path = dir.path("t.csv");
+      t.write_csv(path);
+      INFO("certificate " << certificate << ", " << samples << " samples");
+      CHECK(read(path) == t.csv());
+      CHECK_FALSE(std::filesystem::exists(path + ".tmp"));
+    }
+  }
+}
+
+TEST_CASE("trajectory: write_csv into a folder that does not exist names the path",
+          "[csv][errors]") {
+  const sdre::test::TempDir dir;
+  sdre::Trajectory t;
+  t.samples.push_back(sample(1, false));
+  const std::string path = dir.path("missing/t.csv");
+  CHECK_THROWS_WITH(t.write_csv(path), Catch::Contains(path + ": cannot be written (No such file"));
+}
