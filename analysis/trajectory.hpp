@@ -42,8 +42,10 @@ struct Trajectory {
   void write_csv(const std::string& path) const;
 };
 
-// Writes `text` to `path` atomically (a temporary file in the same directory, then rename), so a
-// reader never sees half a file. Throws std::runtime_error naming the path on failure.
+// Writes `text` to `path` through a temporary file in the same directory, renamed to `path`, so a
+// reader never sees half a file: it sees the previous file, no file (the previous one is removed
+// just before the rename, which ext4 makes much cheaper), or the whole new one. Throws
+// std::runtime_error naming the path on failure.
 void write_file_atomically(const std::string& path, const std::string& text);
 
 }  // namespace sdre
