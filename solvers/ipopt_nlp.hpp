@@ -9,10 +9,11 @@
 //
 // Thread safety: Ipopt 3.11's MUMPS (the sequential libmumps-seq, with Fortran module state) is
 // not thread-safe and 3.11 has no guard of its own. solve_with_ipopt() therefore serialises every
-// Ipopt solve of the process through one mutex (ipopt_nlp.cpp): callers on several threads are
-// safe and get the same results as sequential solves, but never run two Ipopt solves at once.
-// The callbacks of an SmoothNlp run on the calling thread, inside that lock: they must not call
-// solve_with_ipopt() themselves (that would deadlock; it is detected and reported as a failure).
+// Ipopt solve of the process through one mutex (plugins/ipopt_plugin.cpp): callers on several
+// threads are safe and get the same results as sequential solves, but never run two Ipopt solves at
+// once. The callbacks of an SmoothNlp run on the calling thread, inside that lock: they must not
+// call solve_with_ipopt() themselves (that would deadlock; it is detected and reported as a
+// failure).
 //
 // Exceptions: a callback that throws never crosses Ipopt's C++ boundary. The adapter catches it,
 // records its message in IpoptOutcome::callback_error, returns false to Ipopt and asks Ipopt to
