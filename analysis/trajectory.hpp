@@ -36,10 +36,16 @@ struct Trajectory {
   // solve_us, fallback, residual, iterations (and Vdot, xDx, lambda_max with the certificate);
   // doubles with 17 significant digits (round trip).
   std::string csv() const;
+  // Writes csv() to `path` as write_file_atomically() does, formatted and written in blocks of
+  // 64 KiB rather than built whole: a 1 s run's CSV is 0.5 MB, and a buffer that size costs its
+  // page faults and cache misses on top of the formatting (issue 4).
+  void write_csv(const std::string& path) const;
 };
 
-// Writes `text` to `path` atomically (a temporary file in the same directory, then rename), so a
-// reader never sees half a file. Throws std::runtime_error naming the path on failure.
+// Writes `text` to `path` through a temporary file in the same directory, renamed to `path`, so a
+// reader never sees half a file: it sees the previous file, no file (the previous one is removed
+// just before the rename, which ext4 makes much cheaper), or the whole new one. Throws
+// std::runtime_error naming the path on failure.
 void write_file_atomically(const std::string& path, const std::string& text);
 
 }  // namespace sdre
