@@ -117,12 +117,15 @@ bool swap_with_2x2(double* t, double* u, int n, int ld, int j1) {
   const int p = kP, q = kQ, len = kP + kQ;
   auto T = [t, ld, j1](int i, int j) -> double& { return t[j1 + i + (j1 + j) * ld]; };
   // The block, and the threshold of dlaexc's acceptance test.
+  // a_max and c_max: the diagonal blocks' largest entries, for dlasy2's smallest pivot below.
   std::array<double, 16> d{};
-  double block_max = 0.0;
+  double block_max = 0.0, a_max = 0.0, c_max = 0.0;
   for (int j = 0; j < len; ++j)
     for (int i = 0; i < len; ++i) {
       d[i + j * 4] = T(i, j);
       block_max = std::max(block_max, std::abs(T(i, j)));
+      if (i < p && j < p) a_max = std::max(a_max, std::abs(T(i, j)));
+      if (i >= p && j >= p) c_max = std::max(c_max, std::abs(T(i, j)));
     }
   const double threshold = std::max(10.0 * kEps * block_max, kSmallNumber);
 
@@ -133,11 +136,6 @@ bool swap_with_2x2(double* t, double* u, int n, int ld, int j1) {
   const int m = p * q;
   std::array<double, 16> k{};
   std::array<double, 4> rhs{};
-  double a_max = 0.0, c_max = 0.0;
-  for (int i = 0; i < p; ++i)
-    for (int j = 0; j < p; ++j) a_max = std::max(a_max, std::abs(T(i, j)));
-  for (int i = 0; i < q; ++i)
-    for (int j = 0; j < q; ++j) c_max = std::max(c_max, std::abs(T(p + i, p + j)));
   const double smin = std::max(kEps * std::max(a_max, c_max), kSmallNumber);
   for (int col = 0; col < q; ++col)
     for (int row = 0; row < p; ++row) {
