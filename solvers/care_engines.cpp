@@ -53,6 +53,7 @@ void SchurCare::resize(int n) {
   m_.resize(2 * n, 2 * n);
   rhs_.resize(n, n);
   d_.resize(n);
+  d_inverse_.resize(n);
   sca_.resize(2 * n);
   schur_.resize(2 * n);
   lu_.resize(n);
@@ -76,11 +77,14 @@ RiccatiStatus SchurCare::solve(const PreparedCare& care, const RiccatiSettings& 
   // Symplectic balancing: A~ = D1 A D1^{-1}, G~ = D1 G D1, Q~ = D1^{-1} Q D1^{-1}, X = D1 X~ D1.
   d_.setOnes();
   if (settings.balancing && symplectic_balancing(a_, g_, q_, m_, sca_, d_)) {
+    // D1 holds powers of 2: their reciprocals and products are exact, so multiplying by them
+    // gives the bits that dividing would, without 2 n^2 divisions.
+    d_inverse_ = d_.cwiseInverse();
     for (int j = 0; j < n; ++j) {
       for (int i = 0; i < n; ++i) {
-        a_(i, j) *= d_(i) / d_(j);
+        a_(i, j) *= d_(i) * d_inverse_(j);
         g_(i, j) *= d_(i) * d_(j);
-        q_(i, j) /= d_(i) * d_(j);
+        q_(i, j) *= d_inverse_(i) * d_inverse_(j);
       }
     }
   }

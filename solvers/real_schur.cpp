@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "solvers/detail/schur_swap.hpp"
+#include "solvers/detail/simd_clones.hpp"
 #include "solvers/detail/standard_2x2.hpp"
 #include "solvers/detail/static_size.hpp"
 
@@ -17,9 +18,10 @@ namespace {
 // (q, r) = w[1..2] / w[0], P v = v - t (x, y, z) where t = v0 + q v1 + r v2 for rows, and
 // t = x v0 + y v1 + z v2 with updates (1, q, r) for columns. The row form acts on `count`
 // columns of three rows of a column-major matrix (stride ld); the column form on `count` rows
-// of three columns. The 2-row/column forms are the last reflector of a sweep (r = 0).
-void reflect_rows3(double* __restrict row0, int ld, int count, double x, double y, double z,
-                   double q, double r) {
+// of three columns. The 2-row/column forms are the last reflector of a sweep (r = 0). Not inlined
+// (SIMD clones): a call per reflector costs less than the column loops gain from AVX2.
+SDRE_SIMD_CLONES void reflect_rows3(double* __restrict row0, int ld, int count, double x, double y,
+                                    double z, double q, double r) {
   for (int j = 0; j < count; ++j) {
     double* c = row0 + j * ld;
     double t = c[0] + q * c[1];
@@ -30,7 +32,8 @@ void reflect_rows3(double* __restrict row0, int ld, int count, double x, double 
   }
 }
 
-void reflect_rows2(double* __restrict row0, int ld, int count, double x, double y, double q) {
+SDRE_SIMD_CLONES void reflect_rows2(double* __restrict row0, int ld, int count, double x, double y,
+                                    double q) {
   for (int j = 0; j < count; ++j) {
     double* c = row0 + j * ld;
     const double t = c[0] + q * c[1];
@@ -39,8 +42,9 @@ void reflect_rows2(double* __restrict row0, int ld, int count, double x, double 
   }
 }
 
-void reflect_columns3(double* __restrict c0, double* __restrict c1, double* __restrict c2,
-                      int count, double x, double y, double z, double q, double r) {
+SDRE_SIMD_CLONES void reflect_columns3(double* __restrict c0, double* __restrict c1,
+                                       double* __restrict c2, int count, double x, double y,
+                                       double z, double q, double r) {
   for (int i = 0; i < count; ++i) {
     double t = x * c0[i] + y * c1[i];
     t += z * c2[i];
@@ -50,8 +54,8 @@ void reflect_columns3(double* __restrict c0, double* __restrict c1, double* __re
   }
 }
 
-void reflect_columns2(double* __restrict c0, double* __restrict c1, int count, double x, double y,
-                      double q) {
+SDRE_SIMD_CLONES void reflect_columns2(double* __restrict c0, double* __restrict c1, int count,
+                                       double x, double y, double q) {
   for (int i = 0; i < count; ++i) {
     const double t = x * c0[i] + y * c1[i];
     c0[i] -= t;
@@ -70,6 +74,7 @@ void RealSchur::resize(int n) {
   wr_.resize(n);
   wi_.resize(n);
   ort_.resize(n);
+  row_sums_.resize(n);
 }
 
 double RealSchur::spectral_abscissa() const {
@@ -122,11 +127,21 @@ void RealSchur::hessenberg(bool compute_u) {
       f /= hh;
       for (int i = m; i <= high; ++i) H(i, j) -= f * ort_(i);
     }
-    for (int i = 0; i <= high; ++i) {
-      double f = 0.0;
-      for (int j = high; j >= m; --j) f += ort_(j) * H(i, j);
-      f /= hh;
-      for (int j = m; j <= high; ++j) H(i, j) -= f * ort_(j);
+    // H <- H (I - u u^T / hh) column by column: each row's sum f_i = sum_j u_j H(i, j) in the
+    // same order as a row-wise loop (j from high down), but the loops run down contiguous
+    // columns of the column-major H.
+    double* __restrict f = row_sums_.data();
+    for (int i = 0; i <= high; ++i) f[i] = 0.0;
+    for (int j = high; j >= m; --j) {
+      const double u = ort_(j);
+      const double* column = &H(0, j);
+      for (int i = 0; i <= high; ++i) f[i] += u * column[i];
+    }
+    for (int i = 0; i <= high; ++i) f[i] /= hh;
+    for (int j = m; j <= high; ++j) {
+      const double u = ort_(j);
+      double* column = &H(0, j);
+      for (int i = 0; i <= high; ++i) column[i] -= f[i] * u;
     }
     ort_(m) *= scale;
     H(m, m - 1) = scale * g;

@@ -52,7 +52,7 @@ class RealSchur {
   int n_ = -1;
   int sweeps_ = 0;
   Eigen::MatrixXd t_, u_;
-  Eigen::VectorXd wr_, wi_, ort_;
+  Eigen::VectorXd wr_, wi_, ort_, row_sums_;  // row_sums_: the Hessenberg reduction's H u
 };
 
 }  // namespace sdre

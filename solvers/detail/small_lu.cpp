@@ -15,6 +15,7 @@ void SmallLu::resize(int n) {
   piv_.assign(n, 0);
   x_.resize(n);
   y_.resize(n);
+  inverse_.resize(n <= kExactRcondSize ? n : 0, n <= kExactRcondSize ? n : 0);
 }
 
 bool SmallLu::factorize(const Eigen::Ref<const Eigen::MatrixXd>& a) {
@@ -128,6 +129,14 @@ double SmallLu::rcond() {
   const int n = n_;
   if (n == 0) return 1.0;
   if (singular_ || norm1_ == 0.0) return 0.0;
+  if (n <= kExactRcondSize) {
+    // A^{-1} from n solves: n^3 flops, fewer instructions than the estimator's solve pairs at
+    // these sizes, and the exact value.
+    inverse_.setIdentity();
+    solve(inverse_);
+    const double inverse_norm = inverse_.cwiseAbs().colwise().sum().maxCoeff();
+    return std::isfinite(inverse_norm) ? 1.0 / (norm1_ * inverse_norm) : 0.0;
+  }
   x_.setConstant(1.0 / n);
   double estimate = 0.0;
   for (int iteration = 0; iteration < 5; ++iteration) {

@@ -1,9 +1,10 @@
 #pragma once
 // LU factorisation with partial pivoting of a small dense matrix held in a preallocated workspace,
-// with solves (A x = b and A^T x = b, in place) and Hager's 1-norm estimate of the reciprocal
-// condition number (LAPACK dgecon's quantity). No allocation after resize(n). Used for the
-// U11 solve of the Schur method and the Kronecker form of tiny Lyapunov equations, where Eigen's
-// blocked PartialPivLU costs more in overhead than in arithmetic.
+// with solves (A x = b and A^T x = b, in place) and the 1-norm reciprocal condition number
+// (LAPACK dgecon's quantity; exact at the smallest sizes, Hager's estimate above them). No
+// allocation after resize(n). Used for the U11 solve of the Schur method and the Kronecker form
+// of tiny Lyapunov equations, where Eigen's blocked PartialPivLU costs more in overhead than in
+// arithmetic.
 #include <Eigen/Core>
 #include <vector>
 
@@ -20,8 +21,10 @@ class SmallLu {
   // In place: b <- A^{-1} b, or b <- A^{-T} b; b has n rows, any number of columns.
   void solve(Eigen::Ref<Eigen::MatrixXd> b) const;
   void solve_transposed(Eigen::Ref<Eigen::MatrixXd> b) const;
-  // 1 / (||A||_1 ||A^{-1}||_1) with ||A^{-1}||_1 estimated (Hager 1984, Higham 1988).
+  // 1 / (||A||_1 ||A^{-1}||_1): exact up to n = kExactRcondSize (from A^{-1}), above it with
+  // ||A^{-1}||_1 estimated (Hager 1984, Higham 1988), a lower bound.
   double rcond();
+  static constexpr int kExactRcondSize = 8;
 
  private:
   int n_ = -1;
@@ -30,6 +33,7 @@ class SmallLu {
   Eigen::MatrixXd lu_;
   std::vector<int> piv_;
   Eigen::VectorXd x_, y_;
+  Eigen::MatrixXd inverse_;  // rcond()'s A^{-1}, n <= kExactRcondSize
 };
 
 }  // namespace sdre::detail
