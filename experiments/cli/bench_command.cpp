@@ -3,6 +3,7 @@
 // dq2 from -90 to +45 deg, visited in order), against SLICOT SB02MD measured in the same process,
 // plus a scaling series on random stabilisable problems. Harness: one warm-up sweep, then
 // `repetitions` sweeps; every solve is timed alone (steady_clock) and the median is reported.
+// Every backend's ratio to SB02MD comes from passes of the two interleaved (time_backend).
 #include <CLI/CLI.hpp>
 #include <Eigen/Dense>
 #include <algorithm>
@@ -50,18 +51,38 @@ struct Series {
   std::vector<Problem> problems;
 };
 
+// One pass of SB02MD over the problems: the median time per solve [us]; failures counted.
+double sb02md_pass(detail::Sb02md& slicot, const Series& s, std::vector<double>& times,
+                   int& failures) {
+  const std::size_t first = times.size();
+  for (const Problem& p : s.problems) {
+    const auto t0 = Clock::now();
+    const int info = slicot.solve(p.A, p.B, p.Q, p.R);
+    const auto t1 = Clock::now();
+    if (info != 0) ++failures;
+    times.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+  }
+  return median(
+      std::vector<double>(times.begin() + static_cast<std::ptrdiff_t>(first), times.end()));
+}
+
 // Times `sweeps` passes over the problems (after one warm-up pass). Returns per-solve medians.
 // loop: the SDRE controller's settings (sdre_loop_riccati_settings), else RiccatiSettings{}.
+// Each timed pass is followed by a pass of SB02MD over the same problems, and the ratio to SB02MD
+// is the median of the per-pass ratios: on a shared machine the two sides of a ratio must see
+// the same load and clock, which move within seconds (SB02MD's time more than ours).
 nlohmann::json time_backend(const std::string& name, const Series& s, bool warm, int sweeps,
-                            double* median_us_out, bool loop = false) {
+                            bool loop = false) {
   auto solver = make_riccati_solver(name, loop ? sdre_loop_riccati_settings() : RiccatiSettings{});
+  detail::Sb02md slicot(static_cast<int>(s.problems.front().A.rows()));
   RiccatiResult result;
   Eigen::MatrixXd previous;
-  std::vector<double> times;
+  std::vector<double> times, slicot_times, ratios;
   std::vector<double> iterations;
-  int failures = 0;
+  int failures = 0, slicot_failures = 0;
   for (int pass = 0; pass <= sweeps; ++pass) {
     bool first = true;
+    const std::size_t pass_begin = times.size();
     for (const Problem& p : s.problems) {
       const RiccatiProblem problem{p.A, p.B, p.Q, p.R};
       const Eigen::MatrixXd* start = (warm && !first) ? &previous : nullptr;
@@ -75,34 +96,35 @@ nlohmann::json time_backend(const std::string& name, const Series& s, bool warm,
       times.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
       iterations.push_back(result.iterations);
     }
+    if (pass == 0) continue;
+    const double pass_us = median(
+        std::vector<double>(times.begin() + static_cast<std::ptrdiff_t>(pass_begin), times.end()));
+    ratios.push_back(pass_us / sb02md_pass(slicot, s, slicot_times, slicot_failures));
   }
-  const double med = median(times);
-  if (median_us_out) *median_us_out = med;
   return {{"backend", name},
           {"mode", warm ? "warm" : "cold"},
           {"settings", loop ? "loop" : "defaults"},
-          {"median_us", med},
+          {"median_us", median(times)},
           {"iterations_median", median(iterations)},
           {"solves", times.size()},
-          {"failures", failures}};
+          {"failures", failures},
+          {"ratio_to_sb02md", median(ratios)},
+          {"ratio_to_sb02md_range",
+           {*std::min_element(ratios.begin(), ratios.end()),
+            *std::max_element(ratios.begin(), ratios.end())}},
+          {"sb02md_interleaved_median_us", median(slicot_times)},
+          {"sb02md_interleaved_failures", slicot_failures}};
 }
 
-nlohmann::json time_sb02md(const Series& s, int sweeps, double* median_us_out) {
+nlohmann::json time_sb02md(const Series& s, int sweeps) {
   detail::Sb02md slicot(static_cast<int>(s.problems.front().A.rows()));
   std::vector<double> times;
   int failures = 0;
   for (int pass = 0; pass <= sweeps; ++pass) {
-    for (const Problem& p : s.problems) {
-      const auto t0 = Clock::now();
-      const int info = slicot.solve(p.A, p.B, p.Q, p.R);
-      const auto t1 = Clock::now();
-      if (info != 0) ++failures;
-      if (pass > 0) times.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
-    }
+    sb02md_pass(slicot, s, times, failures);
+    if (pass == 0) times.clear();  // the warm-up pass
   }
-  const double med = median(times);
-  if (median_us_out) *median_us_out = med;
-  return {{"backend", "slicot-sb02md"}, {"mode", "cold"},         {"median_us", med},
+  return {{"backend", "slicot-sb02md"}, {"mode", "cold"},         {"median_us", median(times)},
           {"iterations_median", 0},     {"solves", times.size()}, {"failures", failures}};
 }
 
@@ -227,17 +249,14 @@ void run_bench(const BenchOptions& o) {
   }
   const Series sweep = paper_sweep(data, o.samples);
   nlohmann::json cases = nlohmann::json::array();
-  double slicot_us = 0.0;
-  cases.push_back(time_sb02md(sweep, o.repetitions, &slicot_us));
+  cases.push_back(time_sb02md(sweep, o.repetitions));
   for (const std::string& name : riccati_solver_names()) {
     const bool slow = slow_backend(name);
     const Series series = slow ? thinned(sweep, 100) : sweep;
     for (bool loop : {false, true}) {
       if (loop && slow) continue;
       for (bool warm : {false, true}) {
-        double us = 0.0;
-        nlohmann::json c = time_backend(name, series, warm, slow ? 1 : o.repetitions, &us, loop);
-        c["ratio_to_sb02md"] = us / slicot_us;
+        nlohmann::json c = time_backend(name, series, warm, slow ? 1 : o.repetitions, loop);
         c["sweep_points"] = series.problems.size();
         cases.push_back(c);
       }
@@ -248,18 +267,15 @@ void run_bench(const BenchOptions& o) {
     const int steps = n <= 16 ? 100 : (n <= 32 ? 20 : (n <= 64 ? 8 : 4));
     const int sweeps = n <= 16 ? 2 : 1;
     const Series s = random_series(n, steps, 1000u + n);
-    double sl = 0.0;
-    nlohmann::json row = time_sb02md(s, sweeps, &sl);
+    nlohmann::json row = time_sb02md(s, sweeps);
     row["n"] = n;
     scaling.push_back(row);
     for (const std::string& name : riccati_solver_names()) {
       if (slow_backend(name) && n > 8) continue;
       for (bool warm : {false, true}) {
-        double us = 0.0;
         nlohmann::json c = time_backend(name, slow_backend(name) ? thinned(s, 20) : s, warm,
-                                        slow_backend(name) ? 1 : sweeps, &us);
+                                        slow_backend(name) ? 1 : sweeps);
         c["n"] = n;
-        c["ratio_to_sb02md"] = us / sl;
         scaling.push_back(c);
       }
     }
@@ -286,7 +302,11 @@ void run_bench(const BenchOptions& o) {
     std::cout << "  " << c["backend"].get<std::string>() << " " << c["mode"].get<std::string>()
               << (c.contains("settings") ? " (" + c["settings"].get<std::string>() + ")" : "")
               << ": " << c["median_us"].get<double>() << " us, iterations "
-              << c["iterations_median"].get<double>() << "\n";
+              << c["iterations_median"].get<double>();
+    if (c.contains("ratio_to_sb02md")) {
+      std::cout << ", " << c["ratio_to_sb02md"].get<double>() << " x SB02MD (interleaved)";
+    }
+    std::cout << "\n";
   }
   std::cout << "scaling (random stabilisable problems)\n";
   for (const nlohmann::json& c : scaling) {
