@@ -30,11 +30,17 @@ bool symplectic_balancing(const Eigen::Ref<const Eigen::MatrixXd>& a,
   m.resize(n2, n2);
   sca.resize(n2);
   d.setOnes(n);
-  m.topLeftCorner(n, n) = a.cwiseAbs();
-  m.topRightCorner(n, n) = g.cwiseAbs();
-  m.bottomLeftCorner(n, n) = q.cwiseAbs();
-  m.bottomRightCorner(n, n) = a.transpose().cwiseAbs();
-  m.diagonal().setZero();
+  // Plain loops: Eigen's block expressions on run-time sizes cost more than the 4 n^2 copies.
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i < n; ++i) {
+      m(i, j) = std::abs(a(i, j));
+      m(i, n + j) = std::abs(g(i, j));
+      m(n + i, j) = std::abs(q(i, j));
+      m(n + i, n + j) = std::abs(a(j, i));
+    }
+    m(j, j) = 0.0;
+    m(n + j, n + j) = 0.0;
+  }
   if (!balance_scaling(m, sca)) return false;  // dgebal's loop (JOB = 'S'), without its overhead
   for (int i = 0; i < n; ++i) {
     const double e = std::round(0.5 * (std::log2(sca(n + i)) - std::log2(sca(i))));

@@ -4,13 +4,18 @@
 #include <cmath>
 #include <limits>
 
+#include "solvers/detail/static_size.hpp"
+
 namespace sdre::detail {
 namespace {
 
 // ||v||_2 and max |v_i| of n entries with stride. ||v||_2 is the plain sum of squares in order
 // where every nonzero entry is in the range where reference BLAS's dnrm2 (Blue's algorithm) sums
 // them unscaled, and so has the same bits; scaled by the largest entry otherwise.
-void norms(const double* v, Eigen::Index n, Eigen::Index stride, double& norm2, double& largest) {
+template <int kN>
+void norms(const double* v, Eigen::Index runtime_n, Eigen::Index stride, double& norm2,
+           double& largest) {
+  const Eigen::Index n = kN > 0 ? kN : runtime_n;
   constexpr double kSmall = 0x1p-511;  // dnrm2's tsml and tbig
   constexpr double kBig = 0x1p486;
   double sum = 0.0, big = 0.0, smallest = std::numeric_limits<double>::infinity();
@@ -33,13 +38,11 @@ void norms(const double* v, Eigen::Index n, Eigen::Index stride, double& norm2, 
   norm2 = big * std::sqrt(sum);
 }
 
-}  // namespace
-
-bool balance_scaling(Eigen::Ref<Eigen::MatrixXd> m, Eigen::Ref<Eigen::VectorXd> scale) {
-  const Eigen::Index n = m.rows();
-  const Eigen::Index ld = m.outerStride();
-  double* a = m.data();
-  scale.setOnes();
+// kN > 0: the size, known at compile time (detail/static_size.hpp); the norms' loops unrolled.
+template <int kN>
+bool balance_kernel(double* a, Eigen::Index runtime_n, Eigen::Index ld,
+                    Eigen::Ref<Eigen::VectorXd> scale) {
+  const Eigen::Index n = kN > 0 ? kN : runtime_n;
   constexpr double kRadix = 2.0;    // dgebal's SCLFAC
   constexpr double kFactor = 0.95;  // a scaling must reduce c + r by 5 %
   // dlamch('S') / dlamch('P'): the smallest number whose reciprocal does not overflow, over
@@ -56,8 +59,8 @@ bool balance_scaling(Eigen::Ref<Eigen::MatrixXd> m, Eigen::Ref<Eigen::VectorXd> 
       double* column = a + i * ld;
       double* row = a + i;
       double c = 0, ca = 0, r = 0, ra = 0;
-      norms(column, n, 1, c, ca);
-      norms(row, n, ld, r, ra);
+      norms<kN>(column, n, 1, c, ca);
+      norms<kN>(row, n, ld, r, ra);
       if (c == 0.0 || r == 0.0) continue;
       if (std::isnan(c + ca + r + ra)) return false;
       double g = r / kRadix;
@@ -91,6 +94,18 @@ bool balance_scaling(Eigen::Ref<Eigen::MatrixXd> m, Eigen::Ref<Eigen::VectorXd> 
     }
   }
   return true;
+}
+
+}  // namespace
+
+bool balance_scaling(Eigen::Ref<Eigen::MatrixXd> m, Eigen::Ref<Eigen::VectorXd> scale) {
+  scale.setOnes();
+  bool ok = false;
+  // The Hamiltonians of n = 2, 3, 4 states.
+  with_static_size<4, 6, 8>(static_cast<int>(m.rows()), [&](auto size) {
+    ok = balance_kernel<decltype(size)::value>(m.data(), m.rows(), m.outerStride(), scale);
+  });
+  return ok;
 }
 
 }  // namespace sdre::detail
