@@ -52,7 +52,6 @@ bool symplectic_balancing(const Eigen::Ref<const Eigen::MatrixXd>& a,
 void SchurCare::resize(int n) {
   if (n == n_) return;
   n_ = n;
-  a_.resize(n, n);
   g_.resize(n, n);
   q_.resize(n, n);
   h_.resize(2 * n, 2 * n);
@@ -69,35 +68,29 @@ RiccatiStatus SchurCare::solve(const PreparedCare& care, const RiccatiSettings& 
                                Eigen::MatrixXd& x, double& rcond, std::string& detail) {
   const int n = care.n;
   resize(n);
-  a_ = care.problem->A;
-  g_ = *care.G;
-  q_ = care.problem->Q;
+  const Eigen::MatrixXd& a = care.problem->A;
   // Norm scaling (SB02MD SCAL = 'G'): X = s X~ solves A^T X~ + X~ A - X~ (s G) X~ + Q / s = 0.
   // s = sqrt(||Q|| / ||G||) rounded to a power of 2 gives both the norm sqrt(||Q|| ||G||), exactly.
   double s = 1.0;
   if (settings.norm_scaling && care.norm_q > 0.0 && care.norm_g > 0.0) {
     s = std::exp2(std::round(0.5 * std::log2(care.norm_q / care.norm_g)));
-    g_ *= s;
-    q_ /= s;
   }
-  // Symplectic balancing: A~ = D1 A D1^{-1}, G~ = D1 G D1, Q~ = D1^{-1} Q D1^{-1}, X = D1 X~ D1.
-  d_.setOnes();
-  if (settings.balancing && symplectic_balancing(a_, g_, q_, m_, sca_, d_)) {
-    // D1 holds powers of 2: their reciprocals and products are exact, so multiplying by them
-    // gives the bits that dividing would, without 2 n^2 divisions.
-    d_inverse_ = d_.cwiseInverse();
-    for (int j = 0; j < n; ++j) {
-      for (int i = 0; i < n; ++i) {
-        a_(i, j) *= d_(i) * d_inverse_(j);
-        g_(i, j) *= d_(i) * d_(j);
-        q_(i, j) *= d_inverse_(i) * d_inverse_(j);
-      }
+  g_ = *care.G * s;
+  q_ = care.problem->Q * (1.0 / s);
+  // Symplectic balancing: A~ = D1 A D1^{-1}, G~ = D1 G D1, Q~ = D1^{-1} Q D1^{-1}, X = D1 X~ D1,
+  // and H = [A~, -G~; -Q~, -A~^T] formed in the same pass. s and D1 are powers of 2: every
+  // product with them and their reciprocals is exact, in any order, and no division is needed.
+  if (!settings.balancing || !symplectic_balancing(a, g_, q_, m_, sca_, d_)) d_.setOnes();
+  d_inverse_ = d_.cwiseInverse();
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i < n; ++i) {
+      const double a_ij = a(i, j) * (d_(i) * d_inverse_(j));
+      h_(i, j) = a_ij;
+      h_(n + j, n + i) = -a_ij;
+      h_(i, n + j) = -(g_(i, j) * (d_(i) * d_(j)));
+      h_(n + i, j) = -(q_(i, j) * (d_inverse_(i) * d_inverse_(j)));
     }
   }
-  h_.topLeftCorner(n, n) = a_;
-  h_.topRightCorner(n, n) = -g_;
-  h_.bottomLeftCorner(n, n) = -q_;
-  h_.bottomRightCorner(n, n) = -a_.transpose();
   if (!schur_.compute(h_, true)) {
     detail = "the QR iteration on the Hamiltonian did not converge";
     return RiccatiStatus::kNoConvergence;

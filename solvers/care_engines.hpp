@@ -37,7 +37,7 @@ class SchurCare {
  private:
   void resize(int n);
   int n_ = -1;
-  Eigen::MatrixXd a_, g_, q_, h_, m_, rhs_;
+  Eigen::MatrixXd g_, q_, h_, m_, rhs_;  // g_, q_: G and Q norm-scaled
   Eigen::VectorXd d_, d_inverse_, sca_;  // d_: the symplectic balancing D1 (powers of 2)
   RealSchur schur_;
   SmallLu lu_;
