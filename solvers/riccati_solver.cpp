@@ -27,6 +27,15 @@ double norm1(const Eigen::Ref<const Eigen::MatrixXd>& m) {
   return best;
 }
 
+bool all_finite(const Eigen::Ref<const Eigen::MatrixXd>& m) {
+  bool finite = true;
+  for (Eigen::Index j = 0; j < m.cols(); ++j) {
+    const double* column = m.data() + j * m.outerStride();
+    for (Eigen::Index i = 0; i < m.rows(); ++i) finite &= std::isfinite(column[i]);
+  }
+  return finite;
+}
+
 double asymmetry1(const Eigen::Ref<const Eigen::MatrixXd>& m) {
   double best = 0.0;
   for (Eigen::Index j = 0; j < m.cols(); ++j) {
@@ -37,31 +46,50 @@ double asymmetry1(const Eigen::Ref<const Eigen::MatrixXd>& m) {
   return best;
 }
 
-// In place M <- L^{-1} M and M <- L^{-T} M for the lower triangle L of l (a Cholesky factor).
-// Plain loops: at the m = 6 of an SDRE loop Eigen's blocked triangular solve costs more in
-// dispatch than in arithmetic.
-void lower_solve(const Eigen::MatrixXd& l, Eigen::MatrixXd& m) {
-  const Eigen::Index k = l.rows();
+// In place M <- L^{-1} M and M <- L^{-T} M for the lower triangle L of l (a Cholesky factor, k x k
+// for k inputs). Plain loops: at the m = 6 of an SDRE loop Eigen's blocked triangular solve costs
+// more in dispatch than in arithmetic. kK > 0: k known at compile time (detail/static_size.hpp).
+template <int kK>
+void lower_solve_sized(const Eigen::MatrixXd& l, Eigen::MatrixXd& m) {
+  const Eigen::Index k = kK > 0 ? kK : l.rows();
+  const double* lp = l.data();
+  const Eigen::Index ld = l.outerStride();
   for (Eigen::Index c = 0; c < m.cols(); ++c) {
     double* v = m.col(c).data();
     for (Eigen::Index j = 0; j < k; ++j) {
-      v[j] /= l(j, j);
+      v[j] /= lp[j + j * ld];
       const double vj = v[j];
-      for (Eigen::Index i = j + 1; i < k; ++i) v[i] -= l(i, j) * vj;
+      for (Eigen::Index i = j + 1; i < k; ++i) v[i] -= lp[i + j * ld] * vj;
     }
   }
 }
 
-void lower_transposed_solve(const Eigen::MatrixXd& l, Eigen::MatrixXd& m) {
-  const Eigen::Index k = l.rows();
+template <int kK>
+void lower_transposed_solve_sized(const Eigen::MatrixXd& l, Eigen::MatrixXd& m) {
+  const Eigen::Index k = kK > 0 ? kK : l.rows();
+  const double* lp = l.data();
+  const Eigen::Index ld = l.outerStride();
   for (Eigen::Index c = 0; c < m.cols(); ++c) {
     double* v = m.col(c).data();
     for (Eigen::Index j = k - 1; j >= 0; --j) {
       double s = v[j];
-      for (Eigen::Index i = j + 1; i < k; ++i) s -= l(i, j) * v[i];
-      v[j] = s / l(j, j);
+      for (Eigen::Index i = j + 1; i < k; ++i) s -= lp[i + j * ld] * v[i];
+      v[j] = s / lp[j + j * ld];
     }
   }
+}
+
+// The input counts of the arms in data/ (2 joints: 4 or 6 tendons).
+void lower_solve(const Eigen::MatrixXd& l, Eigen::MatrixXd& m) {
+  detail::with_static_size<2, 3, 4, 6>(static_cast<int>(l.rows()), [&](auto size) {
+    lower_solve_sized<decltype(size)::value>(l, m);
+  });
+}
+
+void lower_transposed_solve(const Eigen::MatrixXd& l, Eigen::MatrixXd& m) {
+  detail::with_static_size<2, 3, 4, 6>(static_cast<int>(l.rows()), [&](auto size) {
+    lower_transposed_solve_sized<decltype(size)::value>(l, m);
+  });
 }
 
 std::string shape(const Eigen::Ref<const Eigen::MatrixXd>& m) {
@@ -270,11 +298,11 @@ bool RiccatiSolver::validate(const RiccatiProblem& p, const Eigen::MatrixXd* war
   // Exactly the inputs validated last time (finite, since NaN != NaN): their checks still hold.
   const bool qr_known = s.cache_validation && qr_seen_ && same(p.Q, q_seen_) && same(p.R, r_seen_);
   const bool a_known = s.cache_validation && a_seen_valid_ && same(p.A, a_seen_);
-  const char* bad = (!a_known && !p.A.allFinite())             ? "A"
-                    : !p.B.allFinite()                         ? "B"
-                    : (!qr_known && !p.Q.allFinite())          ? "Q"
-                    : (!qr_known && !p.R.allFinite())          ? "R"
-                    : (warm_start && !warm_start->allFinite()) ? "the warm start"
+  const char* bad = (!a_known && !all_finite(p.A))             ? "A"
+                    : !all_finite(p.B)                         ? "B"
+                    : (!qr_known && !all_finite(p.Q))          ? "Q"
+                    : (!qr_known && !all_finite(p.R))          ? "R"
+                    : (warm_start && !all_finite(*warm_start)) ? "the warm start"
                                                                : nullptr;
   if (bad != nullptr) {
     fail(result, RiccatiStatus::kInputNotFinite, std::string(bad) + " has a NaN or infinite entry");
@@ -407,16 +435,31 @@ void RiccatiSolver::form_lyapunov_sum() {
 
 bool RiccatiSolver::lyapunov_inequality_holds() {
   const Eigen::Index n = ac_.rows();
-  form_lyapunov_sum();
-  residual_ = -residual_;
   // Forming P Ac and the sum errs by at most about 2 (n + 2) eps ||P|| ||Ac|| in norm, and
   // Cholesky's backward error is of the same order: a margin of 8 (n + 2) eps ||P|| ||Ac|| on
   // the diagonal keeps the test a proof.
   constexpr double kEps = std::numeric_limits<double>::epsilon();
   const double margin = 8.0 * double(n + 2) * kEps * norm1(p_) * norm1(ac_);
-  residual_.diagonal().array() -= margin;
-  inequality_llt_.compute(residual_);
-  return inequality_llt_.info() == Eigen::Success;
+  bool holds = false;
+  // At the SDRE loop's sizes on fixed-size copies (this runs at nearly every sample).
+  detail::with_static_size<2, 3, 4>(static_cast<int>(n), [&](auto size) {
+    constexpr int kN = decltype(size)::value;
+    if constexpr (kN > 0) {
+      using Fixed = Eigen::Matrix<double, kN, kN>;
+      const Eigen::Map<const Fixed> p(p_.data()), ac(ac_.data());
+      const Fixed p_ac = p.lazyProduct(ac);
+      Fixed minus_sum = -(p_ac + p_ac.transpose());
+      minus_sum.diagonal().array() -= margin;
+      holds = Eigen::LLT<Fixed>(minus_sum).info() == Eigen::Success;
+    } else {
+      form_lyapunov_sum();
+      residual_ = -residual_;
+      residual_.diagonal().array() -= margin;
+      inequality_llt_.compute(residual_);
+      holds = inequality_llt_.info() == Eigen::Success;
+    }
+  });
+  return holds;
 }
 
 void RiccatiSolver::remember_a(const Eigen::Ref<const Eigen::MatrixXd>& a, bool hurwitz) {
