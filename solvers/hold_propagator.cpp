@@ -4,21 +4,37 @@
 #include <string>
 #include <unsupported/Eigen/MatrixFunctions>
 
+#include "solvers/detail/balance.hpp"
 #include "solvers/detail/static_size.hpp"
 
 namespace sdre {
 namespace {
 
-// e^A of the augmented matrix, on a fixed-size copy for the small state sizes (no allocation,
-// unrolled products: the same scaling and squaring, 5 x 5 for the paper's 4 states).
+template <class Matrix>
+double norm1(const Matrix& a) {
+  return a.cwiseAbs().colwise().sum().maxCoeff();
+}
+
+// e^G of the augmented matrix, on a fixed-size copy for the small state sizes (no allocation,
+// unrolled products: 5 x 5 for the paper's 4 states). Eigen chooses the Padé degree and the number
+// of squarings from ||G||_1, so G is first balanced, B = D^-1 G D with D = diag(2^k) (dgebal's
+// scaling loop), where that lowers the norm; then e^G = D e^B D^-1, exactly, as D's entries are
+// powers of 2. The paper's G has ||G||_1 ≈ 28 at T = 1 ms (velocity rows 10^4 times the angle
+// rows): Padé 13 and 3 squarings; balanced ≈ 0.3: Padé 5 or 7 and none.
 template <int kSize>
-void exponentiate(const Eigen::MatrixXd& a, Eigen::MatrixXd& exponential) {
-  if constexpr (kSize > 0) {
-    const Eigen::Matrix<double, kSize, kSize> fixed = a;
-    const Eigen::Matrix<double, kSize, kSize> e = fixed.exp();
-    exponential = e;
+void exponentiate(const Eigen::MatrixXd& g, Eigen::MatrixXd& exponential) {
+  constexpr int kRows = kSize > 0 ? kSize : Eigen::Dynamic;
+  using Matrix = Eigen::Matrix<double, kRows, kRows>;
+  using Vector = Eigen::Matrix<double, kRows, 1>;
+  Matrix balanced = g;
+  Vector scale(g.rows());
+  if (detail::balance_scaling(balanced, scale) && norm1(balanced) < norm1(g)) {
+    const Matrix e = balanced.exp();
+    exponential = scale.asDiagonal() * e * scale.cwiseInverse().asDiagonal();
   } else {
-    exponential = a.exp();
+    balanced = g;  // a NaN, or a similarity that does not lower the norm
+    const Matrix e = balanced.exp();
+    exponential = e;
   }
 }
 
