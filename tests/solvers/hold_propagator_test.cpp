@@ -45,12 +45,12 @@ MatrixL augmented(const MatrixXd& m, const VectorXd& c, double t) {
   return g;
 }
 
-// x(T) by HoldPropagator and its error against e^G, component by component, relative to the size
-// of what makes up that component: |x(T) - x_ref|_i / (|e^{MT}| |x| + |∫e^{Ms}ds c|)_i.
-double componentwise_error(const MatrixL& reference, const MatrixXd& m, const VectorXd& c, double t,
-                           const VectorXd& x0) {
+// x(T) by `propagator` and its error against e^G, component by component, relative to the size
+// of what makes up that component: |x(T) - x_ref|_i / (|e^{MT}| |x| + |∫e^{Ms}ds c|)_i. One
+// propagator serves a whole series of unrelated matrices: its balancing starts from the last one's.
+double componentwise_error(sdre::HoldPropagator& propagator, const MatrixL& reference,
+                           const MatrixXd& m, const VectorXd& c, double t, const VectorXd& x0) {
   const auto n = m.rows();
-  sdre::HoldPropagator propagator(static_cast<int>(n));
   VectorXd x = x0;
   propagator.advance(m, c, t, x);
   const Eigen::Matrix<long double, Eigen::Dynamic, 1> xl = x0.cast<long double>();
@@ -79,6 +79,7 @@ TEST_CASE("hold step: the paper's hold matrices, against the long-double referen
   const sdre::test::PaperSdre paper = sdre::test::load_paper_sdre();
   std::mt19937 rng(2015);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  sdre::HoldPropagator propagator(4);
   double worst = 0.0;
   for (int trial = 0; trial < 200; ++trial) {
     VectorXd u(paper.E.cols());
@@ -88,8 +89,8 @@ TEST_CASE("hold step: the paper's hold matrices, against the long-double referen
     const VectorXd c = paper.E * u;
     VectorXd x0(4);
     x0 << 1.6 * unit(rng), 1.6 * unit(rng), 10.0 * unit(rng), 10.0 * unit(rng);
-    worst =
-        std::max(worst, componentwise_error(reference_exp(augmented(m, c, 1e-3)), m, c, 1e-3, x0));
+    const MatrixL reference = reference_exp(augmented(m, c, 1e-3));
+    worst = std::max(worst, componentwise_error(propagator, reference, m, c, 1e-3, x0));
   }
   INFO("largest componentwise error: " << worst << " (" << worst / kEps << " eps)");
   CHECK(worst < 16 * kEps);
@@ -98,13 +99,14 @@ TEST_CASE("hold step: the paper's hold matrices, against the long-double referen
 TEST_CASE("hold step: random and badly scaled matrices, every size path", "[hold-propagator]") {
   // M = D^-1 R D with R random and D = diag(2^k): e^{MT} = D^-1 e^{RT} D exactly, so the reference
   // is the long-double series on the well-scaled R T. Sizes 2, 3, 4, 6 take the fixed-size
-  // kernels, 5 and 8 the dynamic one.
+  // kernels, 5 and 8 the dynamic one; T = 1 (||M T||_1 up to ~10) also Eigen's squarings.
   std::mt19937 rng(4);
   std::normal_distribution<double> normal;
   std::uniform_int_distribution<int> exponent(-20, 20);
   for (int n : {2, 3, 4, 5, 6, 8}) {
     for (double t : {1e-3, 0.1, 1.0}) {
       for (bool badly_scaled : {false, true}) {
+        sdre::HoldPropagator propagator(n);
         double worst = 0.0;
         for (int trial = 0; trial < 20; ++trial) {
           MatrixXd r(n, n);
@@ -123,7 +125,7 @@ TEST_CASE("hold step: random and badly scaled matrices, every size path", "[hold
           MatrixL reference = reference_exp(augmented(r, c, t));
           const Eigen::Matrix<long double, Eigen::Dynamic, 1> dl = d.cast<long double>();
           reference = dl.cwiseInverse().asDiagonal() * reference * dl.asDiagonal();
-          worst = std::max(worst, componentwise_error(reference, m, cm, t, xm));
+          worst = std::max(worst, componentwise_error(propagator, reference, m, cm, t, xm));
         }
         INFO("n = " << n << ", T = " << t << (badly_scaled ? ", badly scaled" : "")
                     << ": largest componentwise error " << worst << " (" << worst / kEps
