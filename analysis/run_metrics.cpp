@@ -32,7 +32,7 @@ RunMetrics compute_run_metrics(const Trajectory& trajectory, double settling_ban
   }
   metrics.min_elongation_m = samples[0].elongation.minCoeff();
   metrics.max_elongation_m = samples[0].elongation.maxCoeff();
-  for (const TrajectorySample& s : samples) {
+  for (const TrajectorySampleView& s : samples) {
     metrics.peak_tension_N = std::max(metrics.peak_tension_N, s.tension.maxCoeff());
     metrics.min_elongation_m = std::min(metrics.min_elongation_m, s.elongation.minCoeff());
     metrics.max_elongation_m = std::max(metrics.max_elongation_m, s.elongation.maxCoeff());
@@ -45,7 +45,7 @@ RunMetrics compute_run_metrics(const Trajectory& trajectory, double settling_ban
 SolverStatistics compute_solver_statistics(const Trajectory& trajectory) {
   SolverStatistics stats;
   std::vector<double> times;
-  for (const TrajectorySample& s : trajectory.samples) {
+  for (const TrajectorySampleView& s : trajectory.samples) {
     if (s.fallback) {
       ++stats.fallbacks;
     } else if (std::isfinite(s.residual)) {

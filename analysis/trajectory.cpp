@@ -8,6 +8,7 @@
 #include <cstring>
 #include <filesystem>
 #include <stdexcept>
+#include <string>
 #include <system_error>
 #include <utility>
 
@@ -31,9 +32,9 @@ std::size_t row_estimate(const Trajectory& t) {
 }
 
 // One sample's row of csv().
-void append_row(std::string& out, const TrajectorySample& s, bool certificate) {
+void append_row(std::string& out, const TrajectorySampleView& s, bool certificate) {
   append_double(out, s.t);
-  for (const Eigen::VectorXd* v : {&s.x, &s.u, &s.elongation, &s.tension}) {
+  for (const Eigen::Map<const Eigen::VectorXd>* v : {&s.x, &s.u, &s.elongation, &s.tension}) {
     for (Eigen::Index i = 0; i < v->size(); ++i) {
       out += ',';
       append_double(out, (*v)[i]);
@@ -116,12 +117,64 @@ class AtomicFile {
 
 constexpr std::size_t kCsvBlock = 64 * 1024;
 
+void append(std::vector<double>& block, const Eigen::VectorXd& v) {
+  block.insert(block.end(), v.data(), v.data() + v.size());
+}
+
 }  // namespace
+
+void TrajectorySamples::set_sizes(Eigen::Index states, Eigen::Index inputs, Eigen::Index tendons) {
+  if (sized_ && (states != states_ || inputs != inputs_ || tendons != tendons_)) {
+    const auto sizes = [](Eigen::Index x, Eigen::Index u, Eigen::Index l) {
+      return "x " + std::to_string(x) + ", u " + std::to_string(u) + ", l and tension " +
+             std::to_string(l);
+    };
+    throw std::invalid_argument("trajectory: a sample of sizes " + sizes(states, inputs, tendons) +
+                                " in a trajectory of " + sizes(states_, inputs_, tendons_));
+  }
+  sized_ = true;
+  states_ = states;
+  inputs_ = inputs;
+  tendons_ = tendons;
+}
+
+void TrajectorySamples::reserve(std::size_t count, Eigen::Index states, Eigen::Index inputs,
+                                Eigen::Index tendons) {
+  set_sizes(states, inputs, tendons);
+  scalars_.reserve(count);
+  x_.reserve(count * static_cast<std::size_t>(states));
+  u_.reserve(count * static_cast<std::size_t>(inputs));
+  elongation_.reserve(count * static_cast<std::size_t>(tendons));
+  tension_.reserve(count * static_cast<std::size_t>(tendons));
+}
+
+void TrajectorySamples::push_back(const TrajectorySample& sample) {
+  if (sample.tension.size() != sample.elongation.size()) {
+    throw std::invalid_argument("trajectory: a sample with " +
+                                std::to_string(sample.elongation.size()) + " elongations and " +
+                                std::to_string(sample.tension.size()) + " tensions");
+  }
+  set_sizes(sample.x.size(), sample.u.size(), sample.elongation.size());
+  scalars_.push_back(static_cast<const TrajectoryScalars&>(sample));
+  append(x_, sample.x);
+  append(u_, sample.u);
+  append(elongation_, sample.elongation);
+  append(tension_, sample.tension);
+}
+
+TrajectorySampleView TrajectorySamples::operator[](std::size_t k) const {
+  const auto column = [k](const std::vector<double>& block, Eigen::Index size) {
+    return Eigen::Map<const Eigen::VectorXd>(block.data() + k * static_cast<std::size_t>(size),
+                                             size);
+  };
+  return {scalars_[k], column(x_, states_), column(u_, inputs_), column(elongation_, tendons_),
+          column(tension_, tendons_)};
+}
 
 std::string Trajectory::csv() const {
   std::string out = csv_header(*this);
   out.reserve(out.size() + samples.size() * row_estimate(*this));
-  for (const TrajectorySample& s : samples) append_row(out, s, has_certificate);
+  for (const TrajectorySampleView& s : samples) append_row(out, s, has_certificate);
   return out;
 }
 
@@ -129,7 +182,7 @@ void Trajectory::write_csv(const std::string& path) const {
   AtomicFile file(path);
   std::string block = csv_header(*this);
   block.reserve(kCsvBlock + 2 * row_estimate(*this));
-  for (const TrajectorySample& s : samples) {
+  for (const TrajectorySampleView& s : samples) {
     append_row(block, s, has_certificate);
     if (block.size() >= kCsvBlock) {
       file.write(block);

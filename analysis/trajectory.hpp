@@ -2,21 +2,20 @@
 // The record of one closed-loop run, one row per sample time t_k = k·T (the state measured at
 // t_k, the input computed there and held until t_{k+1}), and how it is written to disk.
 #include <Eigen/Core>
+#include <cstddef>
 #include <cstdint>
+#include <iterator>
 #include <string>
 #include <vector>
 
 namespace sdre {
 
-struct TrajectorySample {
+// The numbers of a sample besides its vectors.
+struct TrajectoryScalars {
   double t = 0.0;
-  Eigen::VectorXd x;           // [Δq; Δq'] [rad, rad/s]
-  Eigen::VectorXd u;           // Δθ [rad]
-  Eigen::VectorXd elongation;  // l [m]
-  Eigen::VectorXd tension;     // f_t(l) [N]
-  double lyapunov = 0.0;       // V = xᵀ X(x) x
-  double solve_us = 0.0;       // Riccati solve time at this sample [µs] (0 for a fixed gain)
-  double residual = 0.0;       // normalised CARE residual of the X used
+  double lyapunov = 0.0;  // V = xᵀ X(x) x
+  double solve_us = 0.0;  // Riccati solve time at this sample [µs] (0 for a fixed gain)
+  double residual = 0.0;  // normalised CARE residual of the X used
   int iterations = 0;
   bool fallback = false;  // the gain came from the failure policy, not from this sample's solve
   int slack_tendons = 0;  // tendons with l ≤ 0 (or clipped to zero tension)
@@ -27,11 +26,76 @@ struct TrajectorySample {
   double lambda_max = 0.0;  // λ_max(ΔX(x)): < 0 is the theorem's condition (eq. 5)
 };
 
+// One sample as a value: what the loop records and hands to RunOptions::check.
+struct TrajectorySample : TrajectoryScalars {
+  Eigen::VectorXd x;           // [Δq; Δq'] [rad, rad/s]
+  Eigen::VectorXd u;           // Δθ [rad]
+  Eigen::VectorXd elongation;  // l [m]
+  Eigen::VectorXd tension;     // f_t(l) [N]
+};
+
+// One stored sample as TrajectorySamples gives it: the same fields, the vectors read in place.
+struct TrajectorySampleView : TrajectoryScalars {
+  Eigen::Map<const Eigen::VectorXd> x, u, elongation, tension;
+};
+
+// The samples of a run, stored by quantity: the scalars of every sample in one array, every x in
+// one block, every u in another, and so on, rather than four small heap blocks per sample (4,000
+// for a 1 s run, and the first touch of every fresh 4 KiB of heap is a page fault: issue 4).
+// Appended as TrajectorySample values, read as TrajectorySampleView; each vector has the size
+// given to reserve() or, without it, the first sample's. A view reads the blocks in place: it is
+// valid until the next push_back or reserve.
+class TrajectorySamples {
+ public:
+  class Iterator {
+   public:
+    using iterator_category = std::input_iterator_tag;
+    using value_type = TrajectorySampleView;
+    using difference_type = std::ptrdiff_t;
+    using pointer = void;
+    using reference = TrajectorySampleView;
+    Iterator(const TrajectorySamples* samples, std::size_t k) : samples_(samples), k_(k) {}
+    TrajectorySampleView operator*() const { return (*samples_)[k_]; }
+    Iterator& operator++() {
+      ++k_;
+      return *this;
+    }
+    bool operator==(const Iterator& other) const { return k_ == other.k_; }
+    bool operator!=(const Iterator& other) const { return k_ != other.k_; }
+
+   private:
+    const TrajectorySamples* samples_;
+    std::size_t k_;
+  };
+
+  // Room for `count` samples with vectors of these sizes: appending them allocates nothing more.
+  // Throws std::invalid_argument if samples of other sizes are already stored.
+  void reserve(std::size_t count, Eigen::Index states, Eigen::Index inputs, Eigen::Index tendons);
+  // Throws std::invalid_argument if a vector's size is not the trajectory's.
+  void push_back(const TrajectorySample& sample);
+
+  std::size_t size() const { return scalars_.size(); }
+  bool empty() const { return scalars_.empty(); }
+  TrajectorySampleView operator[](std::size_t k) const;
+  TrajectorySampleView front() const { return (*this)[0]; }
+  TrajectorySampleView back() const { return (*this)[size() - 1]; }
+  Iterator begin() const { return {this, 0}; }
+  Iterator end() const { return {this, size()}; }
+
+ private:
+  void set_sizes(Eigen::Index states, Eigen::Index inputs, Eigen::Index tendons);
+
+  std::vector<TrajectoryScalars> scalars_;
+  bool sized_ = false;
+  Eigen::Index states_ = 0, inputs_ = 0, tendons_ = 0;
+  std::vector<double> x_, u_, elongation_, tension_;
+};
+
 struct Trajectory {
   int joints = 0;
   int tendons = 0;
   bool has_certificate = false;  // the Vdot, xDx, lambda_max columns are filled
-  std::vector<TrajectorySample> samples;
+  TrajectorySamples samples;
   // Columns t, dq_1..dq_N, dqdot_1..dqdot_N, u_1..u_M, l_1..l_M, tension_1..tension_M, V,
   // solve_us, fallback, residual, iterations (and Vdot, xDx, lambda_max with the certificate);
   // doubles with 17 significant digits (round trip).

@@ -180,10 +180,17 @@ Eigen::MatrixXd ArmModel::gravity_torque_jacobian(
 
 TendonState ArmModel::tendon_state(const Eigen::Ref<const Eigen::VectorXd>& q,
                                    const Eigen::Ref<const Eigen::VectorXd>& theta) const {
-  const int m = tendons();
   TendonState s;
-  s.elongation = parameters_.tendon_jacobian * q +
-                 parameters_.motor_pulley_radii.cwiseProduct(theta);  // eq. (18)
+  tendon_state(q, theta, s);
+  return s;
+}
+
+void ArmModel::tendon_state(const Eigen::Ref<const Eigen::VectorXd>& q,
+                            const Eigen::Ref<const Eigen::VectorXd>& theta, TendonState& s) const {
+  const int m = tendons();
+  s.elongation.resize(m);
+  s.elongation.noalias() = parameters_.tendon_jacobian * q;
+  s.elongation += parameters_.motor_pulley_radii.cwiseProduct(theta);  // eq. (18)
   s.tension.resize(m);
   s.stiffness.resize(m);
   s.regime.resize(static_cast<std::size_t>(m));
@@ -193,7 +200,6 @@ TendonState ArmModel::tendon_state(const Eigen::Ref<const Eigen::VectorXd>& q,
     s.stiffness[i] = sample.stiffness;
     s.regime[static_cast<std::size_t>(i)] = sample.regime;
   }
-  return s;
 }
 
 Eigen::VectorXd ArmModel::joint_acceleration(const Eigen::Ref<const Eigen::VectorXd>& q,

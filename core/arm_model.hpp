@@ -73,6 +73,9 @@ class ArmModel {
 
   TendonState tendon_state(const Eigen::Ref<const Eigen::VectorXd>& q,
                            const Eigen::Ref<const Eigen::VectorXd>& theta) const;
+  // The same into `state`, reusing its vectors' storage (no allocation once they have the size).
+  void tendon_state(const Eigen::Ref<const Eigen::VectorXd>& q,
+                    const Eigen::Ref<const Eigen::VectorXd>& theta, TendonState& state) const;
   // q'' from eq. (29); `with_coriolis = false` drops h as the paper does.
   Eigen::VectorXd joint_acceleration(const Eigen::Ref<const Eigen::VectorXd>& q,
                                      const Eigen::Ref<const Eigen::VectorXd>& qdot,

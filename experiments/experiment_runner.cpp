@@ -115,7 +115,7 @@ ControllerRun run_controller(const ExperimentConfig& config, const ExperimentSet
   Eigen::VectorXd x(n);
   x << s.q_initial - s.q_target, s.qdot_initial;
   const auto steps = static_cast<long>(std::llround(s.duration / s.sample_time));
-  run.trajectory.samples.reserve(static_cast<std::size_t>(steps + 1));
+  run.trajectory.samples.reserve(static_cast<std::size_t>(steps + 1), n, m, m);
   ControlSample control;
   std::unique_ptr<CertificateEvaluator> certificate;
   if (options.certificate) {
@@ -124,6 +124,10 @@ ControllerRun run_controller(const ExperimentConfig& config, const ExperimentSet
     run.trajectory.has_certificate = true;
   }
   Eigen::VectorXd xdot_plant(n);
+  // Reused from sample to sample: the loop allocates nothing once their sizes are set.
+  TrajectorySample sample;
+  TendonState tendons;
+  Eigen::VectorXd q(nj), theta(m);
   const auto start = Clock::now();
   for (long k = 0; k <= steps; ++k) {
     const double t = static_cast<double>(k) * s.sample_time;
@@ -135,13 +139,15 @@ ControllerRun run_controller(const ExperimentConfig& config, const ExperimentSet
     }
 
     phase = Clock::now();
-    TrajectorySample sample;
+    static_cast<TrajectoryScalars&>(sample) = TrajectoryScalars{};
     sample.t = t;
     sample.x = x;
     sample.u = control.u;
-    TendonState tendons = arm.tendon_state(op.q + x.head(nj), op.theta + control.u);
-    sample.elongation = std::move(tendons.elongation);
-    sample.tension = std::move(tendons.tension);
+    q = op.q + x.head(nj);
+    theta = op.theta + control.u;
+    arm.tendon_state(q, theta, tendons);
+    sample.elongation = tendons.elongation;
+    sample.tension = tendons.tension;
     for (TendonRegime regime : tendons.regime) {
       sample.slack_tendons += regime == TendonRegime::kSlack || regime == TendonRegime::kClipped;
       sample.out_of_range_tendons +=
@@ -171,11 +177,11 @@ ControllerRun run_controller(const ExperimentConfig& config, const ExperimentSet
         sample.xdx = sample.lambda_max = sample.vdot = std::numeric_limits<double>::quiet_NaN();
       }
     }
-    run.trajectory.samples.push_back(std::move(sample));
+    run.trajectory.samples.push_back(sample);
     run.timing.record_s += seconds_since(phase);
 
     if (options.check) {
-      std::string why = options.check(run.trajectory.samples.back());
+      std::string why = options.check(sample);
       if (!why.empty()) {
         run.status = RunStatus::kFailed;
         run.reason = std::move(why);

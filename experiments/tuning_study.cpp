@@ -506,7 +506,7 @@ std::vector<ConstraintValue> evaluate_constraints(const TuningStudyConfig& s,
   double max_tension = -min_tension, min_u = min_tension, max_u = -min_tension;
   double min_l = min_tension, max_l = -min_tension;
   bool any = false;
-  for (const TrajectorySample& sample : trajectory.samples) {
+  for (const TrajectorySampleView& sample : trajectory.samples) {
     if (sample.t < s.constraints_from_s - 1e-12) continue;
     any = true;
     min_tension = std::min(min_tension, sample.tension.minCoeff());

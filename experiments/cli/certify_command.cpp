@@ -204,7 +204,7 @@ void certify_out(const ExperimentConfig& config, const CertifyOptions& options) 
     nlohmann::json paths = nlohmann::json::array();
     for (std::size_t a = 0; a < config.certificate.axes.size(); ++a)
       paths.push_back(nlohmann::json::array());
-    for (const TrajectorySample& s : run.trajectory.samples) {
+    for (const TrajectorySampleView& s : run.trajectory.samples) {
       t.push_back(s.t);
       v.push_back(s.lyapunov);
       vdot.push_back(number_or_null(s.vdot));

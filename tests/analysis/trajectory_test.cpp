@@ -69,3 +69,37 @@ TEST_CASE("trajectory: write_csv into a folder that does not exist names the pat
   const std::string path = dir.path("missing/t.csv");
   CHECK_THROWS_WITH(t.write_csv(path), Catch::Contains(path + ": cannot be written (No such file"));
 }
+
+TEST_CASE("trajectory: the samples read back as pushed, and their sizes are checked",
+          "[trajectory]") {
+  sdre::Trajectory t;
+  t.samples.reserve(2, 4, 6, 6);
+  const sdre::TrajectorySample first = sample(3, true), second = sample(4, true);
+  t.samples.push_back(first);
+  t.samples.push_back(second);
+  REQUIRE(t.samples.size() == 2);
+  std::size_t k = 0;
+  for (const sdre::TrajectorySampleView& s : t.samples) {
+    const sdre::TrajectorySample& pushed = k++ == 0 ? first : second;
+    CHECK(s.t == pushed.t);
+    CHECK(s.iterations == pushed.iterations);
+    CHECK(s.xdx == pushed.xdx);
+    CHECK(s.x == pushed.x);
+    CHECK(s.u == pushed.u);
+    CHECK(s.elongation == pushed.elongation);
+    CHECK(s.tension == pushed.tension);
+  }
+  CHECK(k == 2);
+  CHECK(t.samples.back().t == second.t);
+
+  sdre::TrajectorySample other = sample(5, false);
+  other.u = Eigen::VectorXd::Zero(5);
+  CHECK_THROWS_WITH(t.samples.push_back(other),
+                    Catch::Contains("a sample of sizes x 4, u 5, l and tension 6") &&
+                        Catch::Contains("in a trajectory of x 4, u 6, l and tension 6"));
+  other = sample(5, false);
+  other.tension = Eigen::VectorXd::Zero(2);
+  CHECK_THROWS_WITH(t.samples.push_back(other), Catch::Contains("6 elongations and 2 tensions"));
+  CHECK_THROWS_AS(t.samples.reserve(10, 2, 2, 2), std::invalid_argument);
+  CHECK(t.samples.size() == 2);
+}
