@@ -1,12 +1,19 @@
 // The plugins (solvers/plugin.hpp) through the `sdre` executable, each in a fresh process: found
 // next to the build's bin/, not needed by a run of the direct backends, and a missing or broken
-// plugin is an error in words naming the file, the places tried and the fix.
+// plugin is an error in words naming the file, the places tried and the fix. And in this process:
+// exceptions across the plugin boundary in both directions.
 #include "solvers/plugin.hpp"
 
+#include <Eigen/Core>
 #include <catch2/catch.hpp>
 #include <cstdlib>
+#include <exception>
+#include <stdexcept>
 #include <string>
+#include <vector>
 
+#include "solvers/ipopt_nlp.hpp"
+#include "solvers/nlopt_optimizer.hpp"
 #include "tests/support/temp_files.hpp"
 #include "tests/support/test_arms.hpp"
 
@@ -33,7 +40,78 @@ std::string run_experiment(const sdre::test::TempDir& dir) {
                        "  - {name: LQR, kind: lqr, backend: schur, Q: 0.001, R: 10}\n");
 }
 
+// min x^2 on [-1, 1] with the constraint g(x) = x in [-1, 1]: one variable, one Jacobian entry,
+// which `bad_structure` puts outside the 1 x 1 Jacobian; `throwing` objectives throw.
+class TinyNlp final : public sdre::SmoothNlp {
+ public:
+  TinyNlp(bool bad_structure, bool throwing) : bad_(bad_structure), throwing_(throwing) {}
+  int num_variables() const override { return 1; }
+  int num_constraints() const override { return 1; }
+  void bounds(Eigen::Ref<Eigen::VectorXd> xl, Eigen::Ref<Eigen::VectorXd> xu,
+              Eigen::Ref<Eigen::VectorXd> gl, Eigen::Ref<Eigen::VectorXd> gu) const override {
+    xl.setConstant(-1.0);
+    xu.setConstant(1.0);
+    gl.setConstant(-1.0);
+    gu.setConstant(1.0);
+  }
+  void starting_point(Eigen::Ref<Eigen::VectorXd> x) const override { x.setConstant(0.5); }
+  double objective(const Eigen::Ref<const Eigen::VectorXd>& x) override {
+    if (throwing_) throw std::domain_error("the model's objective failed");
+    return x(0) * x(0);
+  }
+  void gradient(const Eigen::Ref<const Eigen::VectorXd>& x,
+                Eigen::Ref<Eigen::VectorXd> grad) override {
+    grad(0) = 2.0 * x(0);
+  }
+  void constraints(const Eigen::Ref<const Eigen::VectorXd>& x,
+                   Eigen::Ref<Eigen::VectorXd> g) override {
+    g(0) = x(0);
+  }
+  void jacobian_structure(std::vector<int>& rows, std::vector<int>& cols) const override {
+    rows = {bad_ ? 3 : 0};
+    cols = {0};
+  }
+  void jacobian_values(const Eigen::Ref<const Eigen::VectorXd>&,
+                       Eigen::Ref<Eigen::VectorXd> values) override {
+    values(0) = 1.0;
+  }
+
+ private:
+  bool bad_, throwing_;
+};
+
 }  // namespace
+
+// Both sides of the boundary must share one C++ runtime for these to hold (the plugins link the
+// shared libstdc++; a program with a second, static copy would leave std::uncaught_exceptions()
+// off by one in each copy after every exception one throws and the other catches:
+// benchmarks/README.md).
+TEST_CASE("plugins: exceptions cross the boundary with their type and message, both ways",
+          "[plugin][errors]") {
+  SECTION("thrown inside the Ipopt plugin, caught here") {
+    TinyNlp nlp(true, false);
+    CHECK_THROWS_MATCHES(sdre::solve_with_ipopt(nlp), std::invalid_argument,
+                         Catch::Message("solve_with_ipopt: Jacobian entry outside m x n"));
+  }
+  SECTION("thrown by a callback here, caught inside the Ipopt plugin") {
+    TinyNlp nlp(false, true);
+    const sdre::IpoptOutcome out = sdre::solve_with_ipopt(nlp);
+    CHECK_FALSE(out.success);
+    CHECK(out.callback_error == "the model's objective failed");
+    CHECK_THAT(out.status, Catch::Contains("(a callback threw: the model's objective failed)"));
+  }
+  SECTION("thrown by a callback here, rethrown by the NLopt plugin, caught here") {
+    sdre::NloptProblem p;
+    p.lower = Eigen::Vector2d(-1.0, -1.0);
+    p.upper = Eigen::Vector2d(1.0, 1.0);
+    p.evaluate = [](const Eigen::VectorXd&, Eigen::Ref<Eigen::VectorXd>) -> double {
+      throw std::out_of_range("the run left the table");
+    };
+    CHECK_THROWS_MATCHES(sdre::nlopt_minimize(p, sdre::NloptSettings{}, Eigen::Vector2d::Zero()),
+                         std::out_of_range, Catch::Message("the run left the table"));
+  }
+  CHECK(std::uncaught_exceptions() == 0);
+}
 
 TEST_CASE("plugins: the ipopt-lmi backend opens the Ipopt plugin of the build", "[plugin]") {
   const sdre::test::TempDir dir;
