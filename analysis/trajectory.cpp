@@ -142,10 +142,7 @@ void TrajectorySamples::reserve(std::size_t count, Eigen::Index states, Eigen::I
                                 Eigen::Index tendons) {
   set_sizes(states, inputs, tendons);
   scalars_.reserve(count);
-  x_.reserve(count * static_cast<std::size_t>(states));
-  u_.reserve(count * static_cast<std::size_t>(inputs));
-  elongation_.reserve(count * static_cast<std::size_t>(tendons));
-  tension_.reserve(count * static_cast<std::size_t>(tendons));
+  vectors_.reserve(count * static_cast<std::size_t>(states + inputs + 2 * tendons));
 }
 
 void TrajectorySamples::push_back(const TrajectorySample& sample) {
@@ -156,19 +153,21 @@ void TrajectorySamples::push_back(const TrajectorySample& sample) {
   }
   set_sizes(sample.x.size(), sample.u.size(), sample.elongation.size());
   scalars_.push_back(static_cast<const TrajectoryScalars&>(sample));
-  append(x_, sample.x);
-  append(u_, sample.u);
-  append(elongation_, sample.elongation);
-  append(tension_, sample.tension);
+  append(vectors_, sample.x);
+  append(vectors_, sample.u);
+  append(vectors_, sample.elongation);
+  append(vectors_, sample.tension);
 }
 
 TrajectorySampleView TrajectorySamples::operator[](std::size_t k) const {
-  const auto column = [k](const std::vector<double>& block, Eigen::Index size) {
-    return Eigen::Map<const Eigen::VectorXd>(block.data() + k * static_cast<std::size_t>(size),
-                                             size);
-  };
-  return {scalars_[k], column(x_, states_), column(u_, inputs_), column(elongation_, tendons_),
-          column(tension_, tendons_)};
+  const double* x =
+      vectors_.data() + k * static_cast<std::size_t>(states_ + inputs_ + 2 * tendons_);
+  const double* u = x + states_;
+  const double* elongation = u + inputs_;
+  const double* tension = elongation + tendons_;
+  using Map = Eigen::Map<const Eigen::VectorXd>;
+  return {scalars_[k], Map(x, states_), Map(u, inputs_), Map(elongation, tendons_),
+          Map(tension, tendons_)};
 }
 
 std::string Trajectory::csv() const {

@@ -39,9 +39,11 @@ struct TrajectorySampleView : TrajectoryScalars {
   Eigen::Map<const Eigen::VectorXd> x, u, elongation, tension;
 };
 
-// The samples of a run, stored by quantity: the scalars of every sample in one array, every x in
-// one block, every u in another, and so on, rather than four small heap blocks per sample (4,000
-// for a 1 s run, and the first touch of every fresh 4 KiB of heap is a page fault: issue 4).
+// The samples of a run in two blocks: the scalars of every sample in one array, and the vectors of
+// every sample in the other, sample after sample (x, u, l, tension), rather than four small heap
+// blocks per sample (4,000 for a 1 s run, and the first touch of every fresh 4 KiB of heap is a
+// page fault: issue 4). One block rather than one per vector also means one heap trim, not four,
+// when the trajectory is freed.
 // Appended as TrajectorySample values, read as TrajectorySampleView; each vector has the size
 // given to reserve() or, without it, the first sample's. A view reads the blocks in place: it is
 // valid until the next push_back or reserve.
@@ -88,7 +90,7 @@ class TrajectorySamples {
   std::vector<TrajectoryScalars> scalars_;
   bool sized_ = false;
   Eigen::Index states_ = 0, inputs_ = 0, tendons_ = 0;
-  std::vector<double> x_, u_, elongation_, tension_;
+  std::vector<double> vectors_;  // per sample: x, u, l, tension
 };
 
 struct Trajectory {
