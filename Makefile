@@ -53,9 +53,10 @@ study-nakayama2015: build
 	  n=$$(basename $$e .yaml); echo "== $$n"; \
 	  $(BUILD)/bin/sdre run $$e --out $(OUT)/nakayama2015/$$n --force || true; done
 
-# The issue-4 speed comparison: `sdre run` end to end against the same loop in SciPy.
+# The issue-4 speed comparison: `sdre run` end to end against the same loop in SciPy; with
+# BASELINE=OTHER_BUILD_DIR also that build's sdre, in the same alternation.
 bench-loop: build
-	@/usr/bin/python3 benchmarks/compare_python_loop.py $(BUILD)
+	@/usr/bin/python3 benchmarks/compare_python_loop.py $(BUILD) $(if $(BASELINE),--baseline $(BASELINE))
 
 # The whole suite under AddressSanitizer + UndefinedBehaviorSanitizer (CMakePresets.json preset
 # asan-ubsan, tree build-asan; the test preset sets ASAN/UBSAN/LSAN_OPTIONS so that any report

@@ -6,9 +6,10 @@ per interval). Both are timed in this one script, alternating, so they see the s
 Prints the medians, the ratios and sdre's per-sample cost split, for the plant integrated by CVODE
 (the default) and by the exact zero-order-hold step (`plant: {integrator: exact}`); also the sample
 loops alone (each program's own loop timer) and `sdre --version` (the process start and dynamic
-loading that every run pays).
+loading that every run pays). With --baseline OTHER_BUILD_DIR, that build's `sdre` is timed in the
+same alternation too and reported under "baseline", against the same Python medians.
 
-usage: compare_python_loop.py [BUILD_DIR] [--repeats N]     (make bench-loop)
+usage: compare_python_loop.py [BUILD_DIR] [--repeats N] [--baseline OTHER_BUILD_DIR]  (make bench-loop)
 """
 import argparse
 import json
@@ -22,8 +23,10 @@ root = pathlib.Path(__file__).resolve().parent.parent
 p = argparse.ArgumentParser()
 p.add_argument("build", nargs="?", default="build")
 p.add_argument("--repeats", type=int, default=5)
+p.add_argument("--baseline", help="another build directory, timed in the same alternation")
 a = p.parse_args()
 sdre = str(pathlib.Path(a.build).resolve() / "bin" / "sdre")
+baseline = str(pathlib.Path(a.baseline).resolve() / "bin" / "sdre") if a.baseline else None
 
 with tempfile.TemporaryDirectory() as work:
     work = pathlib.Path(work)
@@ -42,23 +45,26 @@ with tempfile.TemporaryDirectory() as work:
         out = subprocess.run(command, check=True, capture_output=True, text=True).stdout
         return time.perf_counter() - start, out
 
-    def sdre_run(name):
-        seconds, _ = timed([sdre, "run", str(work / f"{name}.yaml"), "--out", str(work / name),
+    def sdre_run(name, program=sdre):
+        seconds, _ = timed([program, "run", str(work / f"{name}.yaml"), "--out", str(work / name),
                             "--force", "--no-report", "--quiet"])
         timing = json.loads((work / name / "summary.json").read_text())["controllers"][0]["timing"]
         return seconds, timing["total_s"], timing["per_sample_us"]
 
     runs = {"sdre": [], "exact": []}
+    baseline_runs = {"sdre": [], "exact": []}
     py, py_loop = [], []
     for _ in range(a.repeats):
         for name in runs:
             runs[name].append(sdre_run(name))
+            if baseline:
+                baseline_runs[name].append(sdre_run(name, baseline))
         seconds, out = timed(["/usr/bin/python3", str(root / "benchmarks/python_sdre_loop.py"),
                               str(work / "model.json")])
         py.append(seconds)
         py_loop.append(json.loads(out)["seconds"])
 
-    def report(name):
+    def report(name, runs=runs):
         end_to_end = statistics.median(r[0] for r in runs[name])
         loop = statistics.median(r[1] for r in runs[name])
         return {"sdre_run_seconds_median": end_to_end,
@@ -69,7 +75,7 @@ with tempfile.TemporaryDirectory() as work:
                 "loop_speedup_of_medians": statistics.median(py_loop) / loop,
                 "per_sample_us_last_run": runs[name][-1][2]}
 
-    print(json.dumps({
+    result = {
         "repeats": a.repeats,
         "python_scipy_seconds_median": statistics.median(py),
         "python_loop_seconds_median": statistics.median(py_loop),
@@ -77,4 +83,13 @@ with tempfile.TemporaryDirectory() as work:
             timed([sdre, "--version"])[0] for _ in range(a.repeats)),
         "cvode": report("sdre"),
         "exact_hold": report("exact"),
-    }, indent=2))
+    }
+    if baseline:
+        result["baseline"] = {
+            "sdre": baseline,
+            "sdre_version_seconds_median": statistics.median(
+                timed([baseline, "--version"])[0] for _ in range(a.repeats)),
+            "cvode": report("sdre", baseline_runs),
+            "exact_hold": report("exact", baseline_runs),
+        }
+    print(json.dumps(result, indent=2))
