@@ -6,7 +6,9 @@
 # With SDRE_STATIC_DEPS (default ON where Debian's .a files are all found) they are the static
 # archives, with the Fortran runtime LAPACK needs (libgfortran.a, libquadmath.a from GCC's own
 # folder); otherwise the shared libraries. libstdc++ stays shared: the plugins (Ipopt, NLopt;
-# solvers/plugin.hpp) use it too, and two copies in one process would not share their state.
+# solvers/plugin.hpp) use it too, and two copies in one process would not share their state. An
+# exception thrown by one copy and caught by the other leaves std::uncaught_exceptions() wrong in
+# both, and exceptions cross the plugin table both ways (benchmarks/README.md, fast-loop).
 # Only the build uses these targets: an installed package links the shared libraries (the
 # $<INSTALL_INTERFACE> of each library in CMakeLists.txt), so that its consumers need no archives.
 set(sdre_static_archives "")
