@@ -42,6 +42,11 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
+// The median of v[first..]: one pass's solves, in a vector that holds every pass.
+double median_from(const std::vector<double>& v, std::size_t first) {
+  return median(std::vector<double>(v.begin() + static_cast<std::ptrdiff_t>(first), v.end()));
+}
+
 Eigen::MatrixXd read_matrix(const nlohmann::json& j, const std::string& key) {
   if (!j.contains(key)) throw std::invalid_argument("benchmark problem: missing key '" + key + "'");
   return matrix_from_json(j.at(key), "benchmark problem, key '" + key + "'");
@@ -62,8 +67,7 @@ double sb02md_pass(detail::Sb02md& slicot, const Series& s, std::vector<double>&
     if (info != 0) ++failures;
     times.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
   }
-  return median(
-      std::vector<double>(times.begin() + static_cast<std::ptrdiff_t>(first), times.end()));
+  return median_from(times, first);
 }
 
 // Times `sweeps` passes over the problems (after one warm-up pass). Returns per-solve medians.
@@ -97,8 +101,7 @@ nlohmann::json time_backend(const std::string& name, const Series& s, bool warm,
       iterations.push_back(result.iterations);
     }
     if (pass == 0) continue;
-    const double pass_us = median(
-        std::vector<double>(times.begin() + static_cast<std::ptrdiff_t>(pass_begin), times.end()));
+    const double pass_us = median_from(times, pass_begin);
     ratios.push_back(pass_us / sb02md_pass(slicot, s, slicot_times, slicot_failures));
   }
   return {{"backend", name},
