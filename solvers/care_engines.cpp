@@ -91,7 +91,10 @@ RiccatiStatus SchurCare::solve(const PreparedCare& care, const RiccatiSettings& 
       h_(n + i, j) = -(q_(i, j) * (d_inverse_(i) * d_inverse_(j)));
     }
   }
-  if (!schur_.compute(h_, true)) {
+  // Without estimates, the QR iteration uses its own shifts only.
+  const bool hinted =
+      settings.shift_hints_min_n > 0 && n >= settings.shift_hints_min_n && shifts_.compute(h_);
+  if (!schur_.compute(h_, true, hinted ? &shifts_.pairs() : nullptr)) {
     detail = "the QR iteration on the Hamiltonian did not converge";
     return RiccatiStatus::kNoConvergence;
   }

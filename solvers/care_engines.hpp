@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <string>
 
+#include "solvers/detail/hamiltonian_shifts.hpp"
 #include "solvers/detail/small_lu.hpp"
 #include "solvers/lyapunov.hpp"
 #include "solvers/real_schur.hpp"
@@ -24,7 +25,8 @@ bool symplectic_balancing(const Eigen::Ref<const Eigen::MatrixXd>& a,
 
 // Laub's method: ordered real Schur form of the (scaled, balanced) Hamiltonian
 //     H = [A, -G; -Q, -A^T],
-// X = U21 U11^{-1} from a solve with an rcond check, symmetrised, scaling undone.
+// X = U21 U11^{-1} from a solve with an rcond check, symmetrised, scaling undone. The QR
+// iteration is given shifts from Van Loan's square-reduced method (detail/hamiltonian_shifts).
 class SchurCare {
  public:
   // Writes X; returns kSuccess or the reason there is no X. rcond is that of U11.
@@ -39,6 +41,7 @@ class SchurCare {
   int n_ = -1;
   Eigen::MatrixXd g_, q_, h_, m_, rhs_;  // g_, q_: G and Q norm-scaled
   Eigen::VectorXd d_, d_inverse_, sca_;  // d_: the symplectic balancing D1 (powers of 2)
+  HamiltonianShifts shifts_;
   RealSchur schur_;
   SmallLu lu_;
 };

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <complex>
 #include <limits>
 #include <stdexcept>
 
@@ -63,7 +64,64 @@ SDRE_SIMD_CLONES void reflect_columns2(double* __restrict c0, double* __restrict
   }
 }
 
+double sq(double v) { return v * v; }
+
 }  // namespace
+
+// The double shift from the pending hint closest to the eigenvalues of the trailing 2x2 block t
+// (column-major, leading dimension ld), in hqr2's terms: the shifts are the roots of
+// (s - x)(s - y) - w, so x = y = the pair's mean real part and w = x y - its product, relative to
+// the exceptional shifts applied so far (exshift). A pair with one member pending is used as a
+// double shift at that member. Returns false if the current group has no pending hint.
+bool RealSchur::hinted_shift(const ShiftPairs& hints, int deflated, const double* t, int ld,
+                             double exshift, double& x, double& y, double& w) const {
+  const bool leading = deflated < hints.leading_deflations;
+  const int begin = leading ? 0 : hints.leading, end = leading ? hints.leading : hints.count;
+  const double a = t[0] + exshift, b = t[ld], c = t[1], d = t[1 + ld] + exshift;
+  // The trailing block's eigenvalues: mean +- sqrt(disc), real or a conjugate pair.
+  const double mean = 0.5 * (a + d), half = 0.5 * (a - d), disc = half * half + b * c;
+  const double root = std::sqrt(std::abs(disc));
+  const double e1_re = disc >= 0 ? mean + root : mean, e2_re = disc >= 0 ? mean - root : mean;
+  const double e_im = disc >= 0 ? 0.0 : root;  // +-e_im: compare |im| parts
+  int best = -1;
+  double best_distance = std::numeric_limits<double>::infinity();
+  for (int k = begin; k < end; ++k) {
+    for (int member = 0; member < 2; ++member) {
+      if (!hint_pending_[2 * k + member]) continue;
+      // Squared distances: std::abs of a complex number is a hypot call.
+      const std::complex<double> h = hints.values(2 * k + member);
+      const double im = sq(std::abs(h.imag()) - e_im);
+      const double distance = std::min(sq(h.real() - e1_re), sq(h.real() - e2_re)) + im;
+      if (distance < best_distance) {
+        best_distance = distance;
+        best = k;
+      }
+    }
+  }
+  if (best < 0) return false;
+  const bool first = hint_pending_[2 * best], second = hint_pending_[2 * best + 1];
+  const std::complex<double> p = hints.values(2 * best + (first ? 0 : 1)) - exshift;
+  const std::complex<double> q = hints.values(2 * best + (second ? 1 : 0)) - exshift;
+  x = y = 0.5 * (p.real() + q.real());
+  w = x * y - (p * q).real();
+  return true;
+}
+
+// A deflated eigenvalue re + im i: the closest pending hint value within 1e-3 relative is taken
+// as its estimate and no longer offered.
+void RealSchur::mark_found(const ShiftPairs& hints, double re, double im) {
+  int best = -1;
+  double best_distance = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < 2 * hints.count; ++k) {
+    if (!hint_pending_[k]) continue;
+    const double distance = sq(hints.values(k).real() - re) + sq(hints.values(k).imag() - im);
+    if (distance < best_distance) {
+      best_distance = distance;
+      best = k;
+    }
+  }
+  if (best >= 0 && best_distance <= 1e-6 * (re * re + im * im)) hint_pending_[best] = 0;
+}
 
 void RealSchur::resize(int n) {
   if (n < 0) throw std::invalid_argument("RealSchur: size must be >= 0, got " + std::to_string(n));
@@ -83,7 +141,8 @@ double RealSchur::spectral_abscissa() const {
   return a;
 }
 
-bool RealSchur::compute(const Eigen::Ref<const Eigen::MatrixXd>& m, bool compute_u) {
+bool RealSchur::compute(const Eigen::Ref<const Eigen::MatrixXd>& m, bool compute_u,
+                        const ShiftPairs* hints) {
   if (m.rows() != m.cols()) throw std::invalid_argument("RealSchur: matrix must be square");
   resize(static_cast<int>(m.rows()));
   t_ = m;
@@ -93,7 +152,19 @@ bool RealSchur::compute(const Eigen::Ref<const Eigen::MatrixXd>& m, bool compute
   // paper's 8 x 8 Hamiltonian) but not the QR iteration, whose loops start at the bulge.
   detail::with_static_size<4, 6, 8>(
       n_, [&](auto size) { hessenberg<decltype(size)::value>(compute_u); });
-  return francis_qr(compute_u);
+  return francis_qr(compute_u, hints != nullptr && hints->count > 0 ? hints : nullptr);
+}
+
+bool RealSchur::compute_hessenberg(const Eigen::Ref<const Eigen::MatrixXd>& m, bool compute_u,
+                                   const ShiftPairs* hints) {
+  if (m.rows() != m.cols()) throw std::invalid_argument("RealSchur: matrix must be square");
+  resize(static_cast<int>(m.rows()));
+  t_ = m;
+  for (int j = 0; j < n_; ++j)
+    for (int i = j + 2; i < n_; ++i) t_(i, j) = 0.0;
+  if (compute_u) u_.setIdentity();
+  sweeps_ = 0;
+  return francis_qr(compute_u, hints != nullptr && hints->count > 0 ? hints : nullptr);
 }
 
 // Householder reduction to upper Hessenberg form (EISPACK orthes/ortran), U accumulated.
@@ -168,7 +239,7 @@ void RealSchur::hessenberg(bool compute_u) {
 
 // Francis double-shift QR on the Hessenberg matrix (EISPACK hqr2, Schur part), with the 2x2
 // blocks standardised as LAPACK dlahqr does (dlanv2, in detail/standard_2x2).
-bool RealSchur::francis_qr(bool compute_u) {
+bool RealSchur::francis_qr(bool compute_u, const ShiftPairs* hints) {
   const int nn = n_;
   const int ld = nn;
   double* __restrict h = t_.data();
@@ -183,6 +254,7 @@ bool RealSchur::francis_qr(bool compute_u) {
   for (int i = 0; i < nn; ++i)
     for (int j = std::max(i - 1, 0); j < nn; ++j) norm += std::abs(H(i, j));
   if (norm == 0.0) norm = 1.0;
+  if (hints != nullptr) hint_pending_.assign(2 * static_cast<std::size_t>(hints->count), 1);
   int iter = 0;
   double p = 0, q = 0, r = 0, s = 0, z = 0, w = 0, x = 0, y = 0;
   while (n >= 0) {
@@ -199,6 +271,7 @@ bool RealSchur::francis_qr(bool compute_u) {
       if (n > 0) H(n, n - 1) = 0.0;
       wr_(n) = H(n, n);
       wi_(n) = 0.0;
+      if (hints != nullptr) mark_found(*hints, wr_(n), 0.0);
       --n;
       iter = 0;
     } else if (l == n - 1) {
@@ -208,6 +281,10 @@ bool RealSchur::francis_qr(bool compute_u) {
       double cs = 0, sn = 0;
       detail::standardise_2x2(H(n - 1, n - 1), H(n - 1, n), H(n, n - 1), H(n, n), wr_(n - 1),
                               wi_(n - 1), wr_(n), wi_(n), cs, sn);
+      if (hints != nullptr) {
+        mark_found(*hints, wr_(n - 1), wi_(n - 1));
+        mark_found(*hints, wr_(n), wi_(n));
+      }
       // Eigenvalues only: no off-block updates.
       if (compute_u) detail::rotate_schur_pair(h, v, nn, ld, n - 1, cs, sn);
       n -= 2;
@@ -217,6 +294,8 @@ bool RealSchur::francis_qr(bool compute_u) {
       x = H(n, n);
       y = H(n - 1, n - 1);
       w = H(n, n - 1) * H(n - 1, n);
+      if (hints != nullptr && iter < kHintedSweeps)
+        hinted_shift(*hints, nn - 1 - n, &H(n - 1, n - 1), ld, exshift, x, y, w);
       if (iter == 10) {  // Wilkinson's exceptional shift
         exshift += x;
         for (int i = 0; i <= n; ++i) H(i, i) -= x;

@@ -11,6 +11,7 @@
 // dlanv2 (ported) for the 2x2 blocks. Eigenvalues-only calls restrict the updates to the active
 // window and skip U. After the first call for a given size nothing is allocated.
 #include <Eigen/Core>
+#include <vector>
 
 namespace sdre {
 
@@ -20,10 +21,36 @@ class RealSchur {
   explicit RealSchur(int n) { resize(n); }
   void resize(int n);
 
+  // Approximate eigenvalues offered to the QR iteration as double shifts (from the structure of
+  // M: detail/hamiltonian_shifts). Pair k is (values(2k), values(2k + 1)): complex conjugates or
+  // two real numbers. The first `leading` pairs are offered until `leading_deflations`
+  // eigenvalues have deflated, the others after that. Eigenvalues deflate at the bottom of T
+  // first, so this decides which ones end up there: for a Hamiltonian the unstable ones, so that
+  // the stable ones lead without reordering.
+  struct ShiftPairs {
+    Eigen::VectorXcd values;
+    int count = 0;
+    int leading = 0;
+    int leading_deflations = 0;
+  };
+  // The sweeps a hint gets after each deflation before the Francis shifts take over: an accurate
+  // hint deflates in one or two, a poor one then costs no more than that.
+  static constexpr int kHintedSweeps = 2;
+
   // Factorises M (square, finite). With compute_u = false only the eigenvalues (and a T that is
-  // similar to M only on its diagonal blocks) are computed. Returns false if the QR iteration did
-  // not converge within max_iterations_per_eigenvalue * n sweeps (T, U, eigenvalues then invalid).
-  bool compute(const Eigen::Ref<const Eigen::MatrixXd>& m, bool compute_u = true);
+  // similar to M only on its diagonal blocks) are computed. With hints, each of the first
+  // kHintedSweeps sweeps after a deflation uses, of the hints of the current group whose
+  // eigenvalues have not deflated yet, the pair closest to the eigenvalues of the active block's
+  // trailing 2x2, instead of those eigenvalues themselves. The result is a Schur factorisation
+  // either way: hints change how fast it is found and in which order the eigenvalues appear.
+  // Returns false if the QR iteration did not converge within max_iterations_per_eigenvalue * n
+  // sweeps (T, U, eigenvalues then invalid).
+  bool compute(const Eigen::Ref<const Eigen::MatrixXd>& m, bool compute_u = true,
+               const ShiftPairs* hints = nullptr);
+  // The same for an M that is already upper Hessenberg (entries below the subdiagonal are taken
+  // as zero): the QR iteration alone.
+  bool compute_hessenberg(const Eigen::Ref<const Eigen::MatrixXd>& m, bool compute_u = true,
+                          const ShiftPairs* hints = nullptr);
 
   // Reorders T (and U) so that the eigenvalues with negative real part lead, and updates the
   // eigenvalues to the new order. Requires a previous successful compute(m, true). Returns the
@@ -48,11 +75,15 @@ class RealSchur {
  private:
   template <int kN>
   void hessenberg(bool compute_u);
-  bool francis_qr(bool compute_u);
+  bool francis_qr(bool compute_u, const ShiftPairs* hints);
+  bool hinted_shift(const ShiftPairs& hints, int deflated, const double* t, int ld, double exshift,
+                    double& x, double& y, double& w) const;
+  void mark_found(const ShiftPairs& hints, double re, double im);
   int n_ = -1;
   int sweeps_ = 0;
   Eigen::MatrixXd t_, u_;
   Eigen::VectorXd wr_, wi_, ort_, row_sums_;  // row_sums_: the Hessenberg reduction's H u
+  std::vector<char> hint_pending_;            // per hint value: its eigenvalue has not deflated yet
 };
 
 }  // namespace sdre

@@ -75,6 +75,12 @@ struct RiccatiSettings {
   // balanced=True), a state similarity x = D1^{-1} z; ipopt-lmi solves the LMI of the balanced
   // problem (without it, it fails on the paper's SDRE: ||A|| 3e4, X's blocks 1e4 apart).
   bool balancing = true;
+  // Schur: shifts for the QR iteration on the Hamiltonian from Van Loan's square-reduced
+  // eigenvalue estimates (detail/hamiltonian_shifts), the unstable ones first so that the stable
+  // block leads without reordering, for n >= this (0: never). On the paper's SDRE: 5 sweeps
+  // instead of 15, 16 % fewer instructions per solve. Not below n = 3: on CAREX 1.2 and 2.4 (n = 2)
+  // the other rounding path fell behind SB02MD's accuracy (solvers/README.md).
+  int shift_hints_min_n = 3;
   // Hamiltonian eigenvalues with |Re| <= this * ||H||_1 count as on the axis. A pair on the axis
   // is a 2x2 Jordan block whose computed real parts are O(sqrt(eps)) = 1.5e-8: the default sits
   // above that, and far below the slowest closed-loop pole of a sane SDRE.
