@@ -23,9 +23,10 @@ void HamiltonianShifts::resize(int n) {
   real_roots_.resize(n);
 }
 
-template <int kN>
-void HamiltonianShifts::reflect(int first, int length, int source_row, int column) {
+template <int kN, int kLength>
+void HamiltonianShifts::reflect(int first, int runtime_length, int source_row, int column) {
   const int n = kN > 0 ? kN : n_, n2 = 2 * n;
+  const int length = kLength > 0 ? kLength : runtime_length;
   double* __restrict w = w_.data();
   auto W = [=](int i, int j) -> double& { return w[i + j * n2]; };
   double* __restrict v = v_.data();
@@ -82,7 +83,13 @@ void HamiltonianShifts::reduce(const Eigen::Ref<const Eigen::MatrixXd>& h) {
   }
   for (int j = 0; j + 1 < n; ++j) {
     const int length = n - j - 1;
-    if (length >= 2) reflect<kN>(j + 1, length, n + j + 1, j);
+    // Fixed reflector lengths for n = 4 (3 and 2).
+    auto reflect_from = [&](int source_row) {
+      with_static_size<2, 3>(length, [&](auto size) {
+        reflect<kN, decltype(size)::value>(j + 1, length, source_row, j);
+      });
+    };
+    if (length >= 2) reflect_from(n + j + 1);
     const double a = W(j + 1, j), b = W(n + j + 1, j);
     const double r = std::hypot(a, b);
     if (r > 0.0) {
@@ -100,7 +107,7 @@ void HamiltonianShifts::reduce(const Eigen::Ref<const Eigen::MatrixXd>& h) {
         col_t[k] = c * t - s * u;
       }
     }
-    if (length >= 2) reflect<kN>(j + 1, length, j + 1, j);
+    if (length >= 2) reflect_from(j + 1);
   }
 }
 

@@ -33,7 +33,7 @@ class HamiltonianShifts {
   void resize(int n);
   // The symplectic reflector diag(P, P), P = I - beta v v^T acting on indices first ..
   // first + length - 1 of each half, chosen so that P x = alpha e_1 for x = w_(rows, column).
-  template <int kN>
+  template <int kN, int kLength>
   void reflect(int first, int length, int source_row, int column);
   template <int kN>
   void reduce(const Eigen::Ref<const Eigen::MatrixXd>& h);
