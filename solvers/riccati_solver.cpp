@@ -92,6 +92,38 @@ void lower_transposed_solve(const Eigen::MatrixXd& l, Eigen::MatrixXd& m) {
   });
 }
 
+// G = M^T M for M = L^{-1} B^T (m x n): each entry summed over k in order, the upper triangle
+// mirrored (the same products as the lower one). kN > 0: n known at compile time.
+template <int kN>
+void gram_sized(const Eigen::MatrixXd& m_matrix, Eigen::MatrixXd& g) {
+  const Eigen::Index n = kN > 0 ? kN : m_matrix.cols(), m = m_matrix.rows();
+  const double* mp = m_matrix.data();
+  double* gp = g.data();
+  for (Eigen::Index j = 0; j < n; ++j) {
+    for (Eigen::Index i = 0; i <= j; ++i) {
+      double sum = 0.0;
+      for (Eigen::Index k = 0; k < m; ++k) sum += mp[k + i * m] * mp[k + j * m];
+      gp[i + j * n] = gp[j + i * n] = sum;
+    }
+  }
+}
+
+// The warm start symmetrised, warm = (X0 + X0^T) / 2, and its closed loop Ac = A - G warm.
+template <int kN>
+void warm_closed_loop_sized(const Eigen::Ref<const Eigen::MatrixXd>& a, const Eigen::MatrixXd& g,
+                            const Eigen::MatrixXd& x0, Eigen::MatrixXd& warm, Eigen::MatrixXd& ac) {
+  const Eigen::Index n = kN > 0 ? kN : a.rows();
+  for (Eigen::Index j = 0; j < n; ++j)
+    for (Eigen::Index i = 0; i < n; ++i) warm(i, j) = 0.5 * (x0(i, j) + x0(j, i));
+  for (Eigen::Index j = 0; j < n; ++j) {
+    for (Eigen::Index i = 0; i < n; ++i) {
+      double sum = 0.0;
+      for (Eigen::Index k = 0; k < n; ++k) sum += g(i, k) * warm(k, j);
+      ac(i, j) = a(i, j) - sum;
+    }
+  }
+}
+
 std::string shape(const Eigen::Ref<const Eigen::MatrixXd>& m) {
   return std::to_string(m.rows()) + "x" + std::to_string(m.cols());
 }
@@ -350,16 +382,19 @@ bool RiccatiSolver::validate(const RiccatiProblem& p, const Eigen::MatrixXd* war
   rinv_bt_ = p.B.transpose();
   lower_solve(r_llt_.matrixLLT(), rinv_bt_);
   g_.resize(n, n);
-  g_.noalias() = rinv_bt_.transpose().lazyProduct(rinv_bt_);
+  detail::with_static_size<2, 3, 4, 6>(
+      static_cast<int>(n), [&](auto size) { gram_sized<decltype(size)::value>(rinv_bt_, g_); });
   // A warm start X0 with A - G X0 Hurwitz is a stabilising feedback: it certifies stabilisability.
   warm_lyapunov_ready_ = false;
   operator_reused_ = false;
   // A direct backend needs no warm-start test when A is known Hurwitz (nothing to certify).
   const bool warm_start_useful = uses_warm_start() || !(a_known && a_hurwitz_);
   if (warm_start != nullptr && warm_start_useful) {
-    warm_ = 0.5 * (*warm_start + warm_start->transpose());
-    ac_ = p.A;
-    ac_.noalias() -= g_.lazyProduct(warm_);
+    warm_.resize(n, n);
+    ac_.resize(n, n);
+    detail::with_static_size<2, 3, 4, 6>(static_cast<int>(n), [&](auto size) {
+      warm_closed_loop_sized<decltype(size)::value>(p.A, g_, *warm_start, warm_, ac_);
+    });
     if (s.max_reused_chord_rate > 0.0 && operator_reusable_ && p_.rows() == n &&
         last_chord_rate_ <= s.max_reused_chord_rate && lyapunov_inequality_holds()) {
       warm_lyapunov_ready_ = operator_reused_ = true;
