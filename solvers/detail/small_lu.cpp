@@ -15,6 +15,7 @@ void SmallLu::resize(int n) {
   piv_.assign(n, 0);
   x_.resize(n);
   y_.resize(n);
+  inverse_pivots_.resize(n);
   inverse_.resize(n <= kExactRcondSize ? n : 0, n <= kExactRcondSize ? n : 0);
 }
 
@@ -32,8 +33,10 @@ void with_lu_size(int n, F&& f) {
   with_static_size<3, 4, 6, 10>(n, std::forward<F>(f));
 }
 
+// Also stores the reciprocals of U's diagonal (inverse_pivots): the solves multiply instead of
+// dividing, and the divisions are what their dependency chain waits on.
 template <int kN>
-bool factorize_kernel(double* a, int* piv, int runtime_n) {
+bool factorize_kernel(double* a, int* piv, double* inverse_pivots, int runtime_n) {
   const int n = kN > 0 ? kN : runtime_n;
   bool singular = false;
   for (int k = 0; k < n; ++k) {
@@ -50,11 +53,12 @@ bool factorize_kernel(double* a, int* piv, int runtime_n) {
     if (p != k)
       for (int j = 0; j < n; ++j) std::swap(a[k + j * n], a[p + j * n]);
     const double pivot = a[k + k * n];
+    const double inv = 1.0 / pivot;  // +-inf for a zero pivot: a solve then is not finite either
+    inverse_pivots[k] = inv;
     if (pivot == 0.0) {
       singular = true;
       continue;
     }
-    const double inv = 1.0 / pivot;
     for (int i = k + 1; i < n; ++i) a[i + k * n] *= inv;
     for (int j = k + 1; j < n; ++j) {
       const double akj = a[k + j * n];
@@ -65,7 +69,8 @@ bool factorize_kernel(double* a, int* piv, int runtime_n) {
 }
 
 template <int kN>
-void solve_kernel(const double* a, const int* piv, double* x, int runtime_n) {
+void solve_kernel(const double* a, const int* piv, const double* inverse_pivots, double* x,
+                  int runtime_n) {
   const int n = kN > 0 ? kN : runtime_n;
   for (int k = 0; k < n; ++k)
     if (piv[k] != k) std::swap(x[k], x[piv[k]]);
@@ -74,7 +79,7 @@ void solve_kernel(const double* a, const int* piv, double* x, int runtime_n) {
     for (int i = j + 1; i < n; ++i) x[i] -= a[i + j * n] * xj;
   }
   for (int j = n - 1; j >= 0; --j) {
-    x[j] /= a[j + j * n];
+    x[j] *= inverse_pivots[j];
     const double xj = x[j];
     for (int i = 0; i < j; ++i) x[i] -= a[i + j * n] * xj;
   }
@@ -91,7 +96,9 @@ bool SmallLu::factorize_in_place() {
     for (int i = 0; i < n; ++i) c += std::abs(a[i + j * n]);
     norm1_ = std::max(norm1_, c);
   }
-  with_lu_size(n, [&](auto size) { singular_ = !factorize_kernel<size()>(a, piv_.data(), n); });
+  with_lu_size(n, [&](auto size) {
+    singular_ = !factorize_kernel<size()>(a, piv_.data(), inverse_pivots_.data(), n);
+  });
   return !singular_;
 }
 
@@ -99,7 +106,7 @@ void SmallLu::solve(Eigen::Ref<Eigen::MatrixXd> b) const {
   const int n = n_;
   with_lu_size(n, [&](auto size) {
     for (Eigen::Index c = 0; c < b.cols(); ++c)
-      solve_kernel<size()>(lu_.data(), piv_.data(), b.col(c).data(), n);
+      solve_kernel<size()>(lu_.data(), piv_.data(), inverse_pivots_.data(), b.col(c).data(), n);
   });
 }
 
@@ -112,7 +119,7 @@ void SmallLu::solve_transposed(Eigen::Ref<Eigen::MatrixXd> b) const {
     for (int j = 0; j < n; ++j) {
       double s = x[j];
       for (int i = 0; i < j; ++i) s -= a[i + j * n] * x[i];
-      x[j] = s / a[j + j * n];
+      x[j] = s * inverse_pivots_(j);
     }
     // L^T w = z
     for (int j = n - 1; j >= 0; --j) {

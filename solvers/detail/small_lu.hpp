@@ -33,7 +33,8 @@ class SmallLu {
   Eigen::MatrixXd lu_;
   std::vector<int> piv_;
   Eigen::VectorXd x_, y_;
-  Eigen::MatrixXd inverse_;  // rcond()'s A^{-1}, n <= kExactRcondSize
+  Eigen::VectorXd inverse_pivots_;  // 1 / U(k, k) (inf for a zero pivot, as the division gave)
+  Eigen::MatrixXd inverse_;         // rcond()'s A^{-1}, n <= kExactRcondSize
 };
 
 }  // namespace sdre::detail
