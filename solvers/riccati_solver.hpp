@@ -78,7 +78,7 @@ struct RiccatiSettings {
   // Schur: shifts for the QR iteration on the Hamiltonian from Van Loan's square-reduced
   // eigenvalue estimates (detail/hamiltonian_shifts), the unstable ones first so that the stable
   // block leads without reordering, for n >= this (0: never). On the paper's SDRE: 5 sweeps
-  // instead of 15, 16 % fewer instructions per solve. Not below n = 3: on CAREX 1.2 and 2.4 (n = 2)
+  // instead of 15, 21 % fewer instructions per solve. Not below n = 3: on CAREX 1.2 and 2.4 (n = 2)
   // the other rounding path fell behind SB02MD's accuracy (solvers/README.md).
   int shift_hints_min_n = 3;
   // Hamiltonian eigenvalues with |Re| <= this * ||H||_1 count as on the axis. A pair on the axis
