@@ -56,6 +56,8 @@ void unpack_symmetric(const double* v, Eigen::MatrixXd& y, int runtime_n) {
 void LyapunovSolver::resize(int n) {
   if (n == n_) return;
   n_ = n;
+  inverse_ready_ = false;
+  resolves_ = 0;
   t_.resize(n, n);
   u_.resize(n, n);
   c_.resize(n, n);
@@ -64,6 +66,8 @@ void LyapunovSolver::resize(int n) {
   const int m = n * (n + 1) / 2;
   lu_.resize(m);
   rhs_.resize(m, 1);
+  packed_.resize(m, 1);
+  kronecker_inverse_.resize(m <= kMaxInverseUnknowns ? m : 0, m <= kMaxInverseUnknowns ? m : 0);
 }
 
 LyapunovStatus LyapunovSolver::solve(const Eigen::Ref<const Eigen::MatrixXd>& ac,
@@ -142,11 +146,33 @@ double LyapunovSolver::rcond() {
 LyapunovStatus LyapunovSolver::resolve(const Eigen::Ref<const Eigen::MatrixXd>& w,
                                        Eigen::MatrixXd& y) {
   if (!last_kronecker_) return solve_factorized(w, y);
-  const int n = n_;
+  const int n = n_, m = n * (n + 1) / 2;
   y.resize(n, n);
+  // From the second resolve with one factorisation on, the system's inverse (m solves, once):
+  // a resolve is then a product, whose independent sums run in parallel where the triangular
+  // solves are a chain. A warm-started SDRE loop makes about 4 resolves a sample and keeps a
+  // factorisation for about 9 samples.
+  if (!inverse_ready_ && ++resolves_ >= 2 && m <= kMaxInverseUnknowns) {
+    kronecker_inverse_.setIdentity();
+    lu_.solve(kronecker_inverse_);
+    inverse_ready_ = true;
+  }
   detail::with_static_size<2, 3, 4>(n, [&](auto size) {
-    pack_symmetric<size()>(w, rhs_.data(), n);
-    lu_.solve(rhs_);
+    if (inverse_ready_) {
+      constexpr int kN = decltype(size)::value;
+      const int unknowns = kN > 0 ? kN * (kN + 1) / 2 : m;
+      pack_symmetric<size()>(w, packed_.data(), n);
+      const double* inverse = kronecker_inverse_.data();
+      double* out = rhs_.data();
+      for (int i = 0; i < unknowns; ++i) out[i] = 0.0;
+      for (int j = 0; j < unknowns; ++j) {
+        const double v = packed_(j);
+        for (int i = 0; i < unknowns; ++i) out[i] += inverse[i + j * unknowns] * v;
+      }
+    } else {
+      pack_symmetric<size()>(w, rhs_.data(), n);
+      lu_.solve(rhs_);
+    }
     unpack_symmetric<size()>(rhs_.data(), y, n);
   });
   return y.allFinite() ? LyapunovStatus::kSuccess : LyapunovStatus::kSingular;
@@ -160,6 +186,8 @@ LyapunovStatus LyapunovSolver::solve_kronecker(const Eigen::Ref<const Eigen::Mat
   detail::with_static_size<2, 3, 4>(
       n, [&](auto size) { assemble_kronecker<size()>(ac, w, lu_.lu(), rhs_, n); });
   const bool ok = lu_.factorize_in_place();
+  inverse_ready_ = false;
+  resolves_ = 0;
   rcond_pending_ = false;
   if (settings_.estimate_rcond || !ok) {
     rcond_ = ok ? lu_.rcond() : 0.0;

@@ -74,6 +74,30 @@ TEST_CASE("Lyapunov: Kronecker and Bartels-Stewart agree and leave a rounding-le
   }
 }
 
+TEST_CASE("Lyapunov: resolves of one Kronecker factorisation (LU, then its inverse) agree") {
+  // The first resolve uses the LU factors, later ones the system's inverse formed from them:
+  // every right-hand side must give the residual of a fresh solve and agree with it.
+  for (int n : {1, 2, 3, 4}) {
+    const MatrixXd ac = stable_random(n, 40 + n);
+    sdre::LyapunovSolver reused({sdre::LyapunovMethod::kKronecker});
+    MatrixXd y, y_fresh;
+    REQUIRE(reused.solve(ac, MatrixXd::Identity(n, n), y) == sdre::LyapunovStatus::kSuccess);
+    for (int k = 0; k < 5; ++k) {
+      std::srand(300 + 10 * n + k);
+      MatrixXd w = MatrixXd::Random(n, n);
+      w = (w + w.transpose()).eval();
+      INFO("n = " << n << ", resolve " << k);
+      REQUIRE(reused.resolve(w, y) == sdre::LyapunovStatus::kSuccess);
+      sdre::LyapunovSolver fresh({sdre::LyapunovMethod::kKronecker});
+      REQUIRE(fresh.solve(ac, w, y_fresh) == sdre::LyapunovStatus::kSuccess);
+      const double scale = 2 * ac.norm() * y_fresh.norm() + w.norm();
+      CHECK((ac.transpose() * y + y * ac + w).norm() <= 1e-13 * scale);
+      CHECK((y - y_fresh).norm() <= 1e-12 * y_fresh.norm());
+      CHECK((y - y.transpose()).norm() == 0.0);
+    }
+  }
+}
+
 TEST_CASE("Lyapunov: a singular operator (eigenvalues summing to zero) is reported") {
   MatrixXd ac(2, 2);
   ac << 0, 1, -1, 0;  // +-i: lambda_1 + lambda_2 = 0
