@@ -137,7 +137,13 @@ LyapunovStatus LyapunovSolver::solve_factorized(const Eigen::Ref<const Eigen::Ma
 
 double LyapunovSolver::rcond() {
   if (rcond_pending_) {
-    rcond_ = lu_.rcond();
+    if (inverse_ready_) {  // exact, from the inverse resolve() formed
+      const double inverse_norm = kronecker_inverse_.cwiseAbs().colwise().sum().maxCoeff();
+      rcond_ = std::isfinite(inverse_norm) && lu_.norm1() > 0.0 ? 1.0 / (lu_.norm1() * inverse_norm)
+                                                                : 0.0;
+    } else {
+      rcond_ = lu_.rcond();
+    }
     rcond_pending_ = false;
   }
   return rcond_;

@@ -538,11 +538,15 @@ void RiccatiSolver::finish(const PreparedCare& care, RiccatiResult& result,
   } else {
     ac_ = p.A;
     ac_.noalias() -= g_.lazyProduct(result.X);
-    if (!closed_loop_schur_.compute(ac_, false)) {
+    const bool hinted = result.warm_started && closed_loop_hints_.count > 0 &&
+                        closed_loop_hints_.leading_deflations == n;
+    if (!closed_loop_schur_.compute(ac_, false, hinted ? &closed_loop_hints_ : nullptr)) {
+      closed_loop_hints_.count = 0;
       result.status = RiccatiStatus::kNoConvergence;
       result.detail = "the eigenvalues of the closed loop could not be computed";
       return;
     }
+    remember_closed_loop_eigenvalues();
     for (int i = 0; i < n; ++i) {
       result.closed_loop_eigenvalues(i) = {closed_loop_schur_.eigenvalues_real()(i),
                                            closed_loop_schur_.eigenvalues_imag()(i)};
@@ -555,6 +559,39 @@ void RiccatiSolver::finish(const PreparedCare& care, RiccatiResult& result,
     result.status = RiccatiStatus::kNoConvergence;
     result.detail = msg.str();
   }
+}
+
+// Pairs for RealSchur: a complex pair as it is, real eigenvalues two by two in their order (an
+// odd one out with itself), all in the leading group.
+void RiccatiSolver::remember_closed_loop_eigenvalues() {
+  const Eigen::VectorXd& wr = closed_loop_schur_.eigenvalues_real();
+  const Eigen::VectorXd& wi = closed_loop_schur_.eigenvalues_imag();
+  const int n = static_cast<int>(wr.size());
+  Eigen::VectorXcd& values = closed_loop_hints_.values;
+  if (values.size() < n + 1) values.resize(n + 1);
+  int count = 0;
+  int pending_real = -1;
+  for (int i = 0; i < n; ++i) {
+    if (wi(i) != 0.0) {
+      values(2 * count) = {wr(i), wi(i)};
+      values(2 * count + 1) = {wr(i + 1), wi(i + 1)};
+      ++count;
+      ++i;
+    } else if (pending_real < 0) {
+      pending_real = i;
+    } else {
+      values(2 * count) = wr(pending_real);
+      values(2 * count + 1) = wr(i);
+      ++count;
+      pending_real = -1;
+    }
+  }
+  if (pending_real >= 0) {
+    values(2 * count) = values(2 * count + 1) = wr(pending_real);
+    ++count;
+  }
+  closed_loop_hints_.count = closed_loop_hints_.leading = count;
+  closed_loop_hints_.leading_deflations = n;
 }
 
 std::vector<std::string> riccati_solver_names() {

@@ -229,6 +229,8 @@ class RiccatiSolver {
   bool lyapunov_inequality_holds();
   // residual_ <- Ac^T P + P Ac for ac_ and p_ (work_ holds P Ac).
   void form_lyapunov_sum();
+  // closed_loop_hints_ <- the eigenvalues in closed_loop_schur_.
+  void remember_closed_loop_eigenvalues();
 
   RiccatiSettings settings_;
   // Workspace of solve() (sized on the first call for an (n, m)).
@@ -248,6 +250,9 @@ class RiccatiSolver {
   bool qr_seen_ = false, a_seen_valid_ = false, a_hurwitz_ = false;
   double norm_q_seen_ = 0.0, norm_a_seen_ = 0.0;
   RealSchur closed_loop_schur_;
+  // The closed-loop eigenvalues finish() computed last, as shift hints for the next warm-started
+  // solve: at a 1 kHz sample they move little, and each deflates in one or two QR sweeps.
+  RealSchur::ShiftPairs closed_loop_hints_;
   StabilisabilityTest stabilisability_;
 };
 

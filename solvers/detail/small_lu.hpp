@@ -25,6 +25,8 @@ class SmallLu {
   // ||A^{-1}||_1 estimated (Hager 1984, Higham 1988), a lower bound.
   double rcond();
   static constexpr int kExactRcondSize = 8;
+  // ||A||_1 of the last factorisation.
+  double norm1() const { return norm1_; }
 
  private:
   int n_ = -1;

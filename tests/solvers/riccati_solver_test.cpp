@@ -148,6 +148,35 @@ TEST_CASE("every backend solves the paper's SDRE with a stabilising, symmetric P
   }
 }
 
+TEST_CASE("closed-loop eigenvalues of warm solves (QR with the last ones as hints) are right") {
+  // A warm-started solve computes the eigenvalues of A - G X with the previous sample's as QR
+  // shifts: they must be those of Eigen's general eigensolver, whatever the hints did.
+  const PaperSdre p = load_paper();
+  auto newton = sdre::make_riccati_solver("newton-kleinman");
+  sdre::RiccatiResult r;
+  MatrixXd previous;
+  int warm = 0;
+  for (int k = 0; k < 2000; k += 7) {
+    const MatrixXd B = p.B(dq2_at(k));
+    newton->solve({p.A, B, p.Q, p.R}, k == 0 ? nullptr : &previous, r);
+    REQUIRE(r.ok());
+    warm += r.warm_started ? 1 : 0;
+    previous = r.X;
+    const MatrixXd closed_loop = p.A - B * p.R.inverse() * B.transpose() * r.X;
+    const Eigen::VectorXcd reference =
+        Eigen::EigenSolver<MatrixXd>(closed_loop, false).eigenvalues();
+    REQUIRE(r.closed_loop_eigenvalues.size() == reference.size());
+    for (Eigen::Index i = 0; i < reference.size(); ++i) {
+      double nearest = std::numeric_limits<double>::infinity();
+      for (Eigen::Index j = 0; j < reference.size(); ++j)
+        nearest = std::min(nearest, std::abs(r.closed_loop_eigenvalues(i) - reference(j)));
+      INFO("sample " << k << ", eigenvalue " << r.closed_loop_eigenvalues(i));
+      CHECK(nearest <= 1e-9 * closed_loop.norm());
+    }
+  }
+  CHECK(warm >= 280);
+}
+
 TEST_CASE("backends agree to 1e-10 relative over the paper's dq2 sweep, Newton-Kleinman warm") {
   const PaperSdre p = load_paper();
   auto schur = sdre::make_riccati_solver("schur");
