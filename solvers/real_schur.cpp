@@ -5,6 +5,7 @@
 #include <complex>
 #include <limits>
 #include <stdexcept>
+#include <string>
 
 #include "solvers/detail/schur_swap.hpp"
 #include "solvers/detail/simd_clones.hpp"
@@ -65,6 +66,19 @@ SDRE_SIMD_CLONES void reflect_columns2(double* __restrict c0, double* __restrict
 }
 
 double sq(double v) { return v * v; }
+
+// The hints to use (nullptr: none), after checking that they are consistent.
+const RealSchur::ShiftPairs* checked(const RealSchur::ShiftPairs* hints) {
+  if (hints == nullptr || hints->count <= 0) return nullptr;
+  if (hints->values.size() < 2 * static_cast<Eigen::Index>(hints->count) || hints->leading < 0 ||
+      hints->leading > hints->count) {
+    throw std::invalid_argument("RealSchur: shift hints with count " +
+                                std::to_string(hints->count) + ", leading " +
+                                std::to_string(hints->leading) + " and " +
+                                std::to_string(hints->values.size()) + " values");
+  }
+  return hints;
+}
 
 }  // namespace
 
@@ -152,7 +166,7 @@ bool RealSchur::compute(const Eigen::Ref<const Eigen::MatrixXd>& m, bool compute
   // paper's 8 x 8 Hamiltonian) but not the QR iteration, whose loops start at the bulge.
   detail::with_static_size<4, 6, 8>(
       n_, [&](auto size) { hessenberg<decltype(size)::value>(compute_u); });
-  return francis_qr(compute_u, hints != nullptr && hints->count > 0 ? hints : nullptr);
+  return francis_qr(compute_u, checked(hints));
 }
 
 bool RealSchur::compute_hessenberg(const Eigen::Ref<const Eigen::MatrixXd>& m, bool compute_u,
@@ -164,7 +178,7 @@ bool RealSchur::compute_hessenberg(const Eigen::Ref<const Eigen::MatrixXd>& m, b
     for (int i = j + 2; i < n_; ++i) t_(i, j) = 0.0;
   if (compute_u) u_.setIdentity();
   sweeps_ = 0;
-  return francis_qr(compute_u, hints != nullptr && hints->count > 0 ? hints : nullptr);
+  return francis_qr(compute_u, checked(hints));
 }
 
 // Householder reduction to upper Hessenberg form (EISPACK orthes/ortran), U accumulated.

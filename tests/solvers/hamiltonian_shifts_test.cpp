@@ -188,6 +188,18 @@ TEST_CASE("hints far from every eigenvalue still give a correct Schur form") {
   }
 }
 
+TEST_CASE("inconsistent shift hints are an error naming their sizes") {
+  sdre::RealSchur schur;
+  sdre::RealSchur::ShiftPairs hints;
+  hints.values.resize(2);
+  hints.count = 2;  // needs 4 values
+  CHECK_THROWS_WITH(schur.compute(MatrixXd::Identity(3, 3), true, &hints),
+                    Catch::Contains("count 2") && Catch::Contains("2 values"));
+  hints.count = 1;
+  hints.leading = 2;
+  CHECK_THROWS_AS(schur.compute(MatrixXd::Identity(3, 3), true, &hints), std::invalid_argument);
+}
+
 TEST_CASE("compute_hessenberg on a Hessenberg matrix agrees with compute") {
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
