@@ -1,6 +1,5 @@
 #include "solvers/lyapunov.hpp"
 
-#include <cmath>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -56,7 +55,6 @@ void unpack_symmetric(const double* v, Eigen::MatrixXd& y, int runtime_n) {
 void LyapunovSolver::resize(int n) {
   if (n == n_) return;
   n_ = n;
-  inverse_ready_ = false;
   resolves_ = 0;
   t_.resize(n, n);
   u_.resize(n, n);
@@ -66,8 +64,7 @@ void LyapunovSolver::resize(int n) {
   const int m = n * (n + 1) / 2;
   lu_.resize(m);
   rhs_.resize(m, 1);
-  packed_.resize(m, 1);
-  kronecker_inverse_.resize(m <= kMaxInverseUnknowns ? m : 0, m <= kMaxInverseUnknowns ? m : 0);
+  packed_.resize(m);
 }
 
 LyapunovStatus LyapunovSolver::solve(const Eigen::Ref<const Eigen::MatrixXd>& ac,
@@ -137,13 +134,7 @@ LyapunovStatus LyapunovSolver::solve_factorized(const Eigen::Ref<const Eigen::Ma
 
 double LyapunovSolver::rcond() {
   if (rcond_pending_) {
-    if (inverse_ready_) {  // exact, from the inverse resolve() formed
-      const double inverse_norm = kronecker_inverse_.cwiseAbs().colwise().sum().maxCoeff();
-      rcond_ = std::isfinite(inverse_norm) && lu_.norm1() > 0.0 ? 1.0 / (lu_.norm1() * inverse_norm)
-                                                                : 0.0;
-    } else {
-      rcond_ = lu_.rcond();
-    }
+    rcond_ = lu_.rcond();  // exact once resolve() has formed the inverse
     rcond_pending_ = false;
   }
   return rcond_;
@@ -154,21 +145,17 @@ LyapunovStatus LyapunovSolver::resolve(const Eigen::Ref<const Eigen::MatrixXd>& 
   if (!last_kronecker_) return solve_factorized(w, y);
   const int n = n_, m = n * (n + 1) / 2;
   y.resize(n, n);
-  // From the second resolve with one factorisation on, the system's inverse (m solves, once):
-  // a resolve is then a product, whose independent sums run in parallel where the triangular
-  // solves are a chain. A warm-started SDRE loop makes about 4 resolves a sample and keeps a
-  // factorisation for about 9 samples.
-  if (!inverse_ready_ && ++resolves_ >= 2 && m <= kMaxInverseUnknowns) {
-    kronecker_inverse_.setIdentity();
-    lu_.solve(kronecker_inverse_);
-    inverse_ready_ = true;
-  }
+  // From the second resolve with one factorisation on, the product with the system's inverse
+  // (formed once, m solves) instead of the triangular solves. A warm-started SDRE loop makes
+  // about 4 resolves a sample and keeps a factorisation for about 9 samples.
+  if (resolves_ < 2) ++resolves_;
+  const bool by_inverse = resolves_ >= 2 && m <= kMaxInverseUnknowns;
   detail::with_static_size<2, 3, 4>(n, [&](auto size) {
-    if (inverse_ready_) {
+    if (by_inverse) {
       constexpr int kN = decltype(size)::value;
       const int unknowns = kN > 0 ? kN * (kN + 1) / 2 : m;
       pack_symmetric<size()>(w, packed_.data(), n);
-      const double* inverse = kronecker_inverse_.data();
+      const double* inverse = lu_.inverse().data();
       double* out = rhs_.data();
       for (int i = 0; i < unknowns; ++i) out[i] = 0.0;
       for (int j = 0; j < unknowns; ++j) {
@@ -192,7 +179,6 @@ LyapunovStatus LyapunovSolver::solve_kronecker(const Eigen::Ref<const Eigen::Mat
   detail::with_static_size<2, 3, 4>(
       n, [&](auto size) { assemble_kronecker<size()>(ac, w, lu_.lu(), rhs_, n); });
   const bool ok = lu_.factorize_in_place();
-  inverse_ready_ = false;
   resolves_ = 0;
   rcond_pending_ = false;
   if (settings_.estimate_rcond || !ok) {

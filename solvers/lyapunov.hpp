@@ -78,12 +78,11 @@ class LyapunovSolver {
   RealSchur schur_;
   Eigen::MatrixXd t_, u_, c_, tmp_;
   detail::SmallLu lu_;
-  Eigen::MatrixXd rhs_, packed_;
-  // resolve(): the Kronecker system's inverse, formed at the second resolve of a factorisation
-  // (n <= 4: at most 10 unknowns).
+  Eigen::MatrixXd rhs_;
+  Eigen::VectorXd packed_;  // resolve()'s right-hand side when it multiplies by the inverse
+  // resolve(): from the second resolve of a Kronecker factorisation on, the product with its
+  // inverse (SmallLu::inverse), for n <= 4 (at most 10 unknowns).
   static constexpr int kMaxInverseUnknowns = 10;
-  Eigen::MatrixXd kronecker_inverse_;
-  bool inverse_ready_ = false;
   int resolves_ = 0;
 };
 

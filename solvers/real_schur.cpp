@@ -155,12 +155,16 @@ double RealSchur::spectral_abscissa() const {
   return a;
 }
 
-bool RealSchur::compute(const Eigen::Ref<const Eigen::MatrixXd>& m, bool compute_u,
-                        const ShiftPairs* hints) {
+void RealSchur::load(const Eigen::Ref<const Eigen::MatrixXd>& m) {
   if (m.rows() != m.cols()) throw std::invalid_argument("RealSchur: matrix must be square");
   resize(static_cast<int>(m.rows()));
   t_ = m;
   sweeps_ = 0;
+}
+
+bool RealSchur::compute(const Eigen::Ref<const Eigen::MatrixXd>& m, bool compute_u,
+                        const ShiftPairs* hints) {
+  load(m);
   if (n_ == 0) return true;
   // A fixed size helps the Hessenberg reduction (8.3k instead of 11.6k instructions on the
   // paper's 8 x 8 Hamiltonian) but not the QR iteration, whose loops start at the bulge.
@@ -171,13 +175,10 @@ bool RealSchur::compute(const Eigen::Ref<const Eigen::MatrixXd>& m, bool compute
 
 bool RealSchur::compute_hessenberg(const Eigen::Ref<const Eigen::MatrixXd>& m, bool compute_u,
                                    const ShiftPairs* hints) {
-  if (m.rows() != m.cols()) throw std::invalid_argument("RealSchur: matrix must be square");
-  resize(static_cast<int>(m.rows()));
-  t_ = m;
+  load(m);
   for (int j = 0; j < n_; ++j)
     for (int i = j + 2; i < n_; ++i) t_(i, j) = 0.0;
   if (compute_u) u_.setIdentity();
-  sweeps_ = 0;
   return francis_qr(compute_u, checked(hints));
 }
 

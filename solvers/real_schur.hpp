@@ -73,6 +73,8 @@ class RealSchur {
   int max_iterations_per_eigenvalue = 40;  // LAPACK dlahqr uses 30 per eigenvalue (ITMAX)
 
  private:
+  // Checks m square, sizes the workspaces and copies it into T.
+  void load(const Eigen::Ref<const Eigen::MatrixXd>& m);
   template <int kN>
   void hessenberg(bool compute_u);
   bool francis_qr(bool compute_u, const ShiftPairs* hints);

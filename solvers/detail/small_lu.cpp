@@ -16,7 +16,8 @@ void SmallLu::resize(int n) {
   x_.resize(n);
   y_.resize(n);
   inverse_pivots_.resize(n);
-  inverse_.resize(n <= kExactRcondSize ? n : 0, n <= kExactRcondSize ? n : 0);
+  if (n <= kPreallocatedInverse) inverse_.resize(n, n);
+  inverse_formed_ = false;
 }
 
 bool SmallLu::factorize(const Eigen::Ref<const Eigen::MatrixXd>& a) {
@@ -99,7 +100,15 @@ bool SmallLu::factorize_in_place() {
   with_lu_size(n, [&](auto size) {
     singular_ = !factorize_kernel<size()>(a, piv_.data(), inverse_pivots_.data(), n);
   });
+  inverse_formed_ = false;
   return !singular_;
+}
+
+void SmallLu::form_inverse() {
+  if (inverse_.rows() != n_) inverse_.resize(n_, n_);
+  inverse_.setIdentity();
+  solve(inverse_);
+  inverse_formed_ = true;
 }
 
 void SmallLu::solve(Eigen::Ref<Eigen::MatrixXd> b) const {
@@ -136,12 +145,10 @@ double SmallLu::rcond() {
   const int n = n_;
   if (n == 0) return 1.0;
   if (singular_ || norm1_ == 0.0) return 0.0;
-  if (n <= kExactRcondSize) {
+  if (n <= kExactRcondSize || inverse_formed_) {
     // A^{-1} from n solves: n^3 flops, fewer instructions than the estimator's solve pairs at
     // these sizes, and the exact value.
-    inverse_.setIdentity();
-    solve(inverse_);
-    const double inverse_norm = inverse_.cwiseAbs().colwise().sum().maxCoeff();
+    const double inverse_norm = inverse().cwiseAbs().colwise().sum().maxCoeff();
     return std::isfinite(inverse_norm) ? 1.0 / (norm1_ * inverse_norm) : 0.0;
   }
   x_.setConstant(1.0 / n);

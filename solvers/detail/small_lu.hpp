@@ -21,14 +21,21 @@ class SmallLu {
   // In place: b <- A^{-1} b, or b <- A^{-T} b; b has n rows, any number of columns.
   void solve(Eigen::Ref<Eigen::MatrixXd> b) const;
   void solve_transposed(Eigen::Ref<Eigen::MatrixXd> b) const;
-  // 1 / (||A||_1 ||A^{-1}||_1): exact up to n = kExactRcondSize (from A^{-1}), above it with
-  // ||A^{-1}||_1 estimated (Hager 1984, Higham 1988), a lower bound.
+  // A^{-1} of the last factorisation, formed by n solves on first use and then kept (for many
+  // right-hand sides on one factorisation, a product has independent sums where the solves are
+  // a chain).
+  const Eigen::MatrixXd& inverse() {
+    if (!inverse_formed_) form_inverse();
+    return inverse_;
+  }
+  // 1 / (||A||_1 ||A^{-1}||_1): exact from inverse() up to n = kExactRcondSize or whenever it
+  // has been formed, otherwise with ||A^{-1}||_1 estimated (Hager 1984, Higham 1988), a lower
+  // bound.
   double rcond();
   static constexpr int kExactRcondSize = 8;
-  // ||A||_1 of the last factorisation.
-  double norm1() const { return norm1_; }
 
  private:
+  void form_inverse();
   int n_ = -1;
   double norm1_ = 0.0;
   bool singular_ = false;
@@ -36,7 +43,11 @@ class SmallLu {
   std::vector<int> piv_;
   Eigen::VectorXd x_, y_;
   Eigen::VectorXd inverse_pivots_;  // 1 / U(k, k) (inf for a zero pivot, as the division gave)
-  Eigen::MatrixXd inverse_;         // rcond()'s A^{-1}, n <= kExactRcondSize
+  Eigen::MatrixXd inverse_;         // inverse(); preallocated for n <= kPreallocatedInverse
+  bool inverse_formed_ = false;
+  // The sizes whose inverse is formed in an SDRE loop: rcond's exact path and the Kronecker
+  // systems of n <= 4 states (10 unknowns).
+  static constexpr int kPreallocatedInverse = 10;
 };
 
 }  // namespace sdre::detail

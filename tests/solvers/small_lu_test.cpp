@@ -82,6 +82,24 @@ TEST_CASE("small LU: rcond is 1 / (||A||_1 ||A^-1||_1), exact up to n = 8, estim
   }
 }
 
+TEST_CASE("small LU: inverse() is A^-1, and once formed rcond is exact at any size") {
+  std::mt19937 rng(13);
+  const double eps = std::numeric_limits<double>::epsilon();
+  for (int n : {3, 10, 12}) {
+    const MatrixXd a = with_condition(n, 3.0, rng);
+    sdre::detail::SmallLu lu;
+    REQUIRE(lu.factorize(a));
+    const MatrixXd reference = a.inverse();
+    CHECK((lu.inverse() - reference).norm() <= 1e-11 * reference.norm());
+    const double exact = exact_rcond(a);
+    CHECK(std::abs(lu.rcond() / exact - 1.0) <= 10.0 * n * eps / exact);
+    // A new factorisation drops the old inverse.
+    const MatrixXd b = with_condition(n, 1.0, rng);
+    REQUIRE(lu.factorize(b));
+    CHECK((lu.inverse() - b.inverse()).norm() <= 1e-11 * b.inverse().norm());
+  }
+}
+
 TEST_CASE("small LU: an exactly singular matrix has rcond 0") {
   MatrixXd a(3, 3);
   a << 1, 2, 3, 2, 4, 6, 0, 1, 1;
