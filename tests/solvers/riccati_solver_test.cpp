@@ -8,6 +8,7 @@
 #include <atomic>
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <complex>
 #include <cstdlib>
 #include <fstream>
 #include <limits>
@@ -166,12 +167,17 @@ TEST_CASE("closed-loop eigenvalues of warm solves (QR with the last ones as hint
     const Eigen::VectorXcd reference =
         Eigen::EigenSolver<MatrixXd>(closed_loop, false).eigenvalues();
     REQUIRE(r.closed_loop_eigenvalues.size() == reference.size());
+    // Both ways: every computed eigenvalue is a reference one and every reference one computed.
+    auto nearest = [](std::complex<double> z, const Eigen::VectorXcd& set) {
+      double best = std::numeric_limits<double>::infinity();
+      for (Eigen::Index j = 0; j < set.size(); ++j) best = std::min(best, std::abs(z - set(j)));
+      return best;
+    };
     for (Eigen::Index i = 0; i < reference.size(); ++i) {
-      double nearest = std::numeric_limits<double>::infinity();
-      for (Eigen::Index j = 0; j < reference.size(); ++j)
-        nearest = std::min(nearest, std::abs(r.closed_loop_eigenvalues(i) - reference(j)));
-      INFO("sample " << k << ", eigenvalue " << r.closed_loop_eigenvalues(i));
-      CHECK(nearest <= 1e-9 * closed_loop.norm());
+      INFO("sample " << k << ", eigenvalue " << r.closed_loop_eigenvalues(i) << ", reference "
+                     << reference(i));
+      CHECK(nearest(r.closed_loop_eigenvalues(i), reference) <= 1e-9 * closed_loop.norm());
+      CHECK(nearest(reference(i), r.closed_loop_eigenvalues) <= 1e-9 * closed_loop.norm());
     }
   }
   CHECK(warm >= 280);
