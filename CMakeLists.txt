@@ -71,7 +71,7 @@ configure_file(cmake/version.hpp.in ${CMAKE_BINARY_DIR}/generated/sdre/version.h
 # --- Libraries, one per folder; dependencies run experiments -> analysis -> core -> solvers -----
 function(sdre_folder_library name folder)
   file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/${folder}/*.cpp)
-  list(FILTER sources EXCLUDE REGEX "/cli/main\\.cpp$")
+  list(FILTER sources EXCLUDE REGEX "/cli/(main|static_program|full_program)\\.cpp$")  # below
   list(FILTER sources EXCLUDE REGEX "/solvers/plugins/")  # the plugins below
   add_library(${name} STATIC ${sources})
   target_include_directories(${name} PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}>
@@ -85,9 +85,9 @@ target_link_libraries(sdre_solvers PUBLIC Eigen3::Eigen
   PRIVATE $<BUILD_INTERFACE:sdre_run_deps>
           "$<INSTALL_INTERFACE:LAPACK::LAPACK;SUNDIALS::cvode;SUNDIALS::nvecserial;SUNDIALS::sunmatrixdense;SUNDIALS::sunlinsoldense>"
           Threads::Threads ${CMAKE_DL_LIBS})
-# Where solvers/plugin.cpp looks for the plugins (rules 2 and 3 of solvers/plugin.hpp), and the
+# Where the programs look for the plugins (rules 2 to 4 of solvers/plugin.hpp), and the
 # versions of the libraries in them (solvers/library_versions.cpp).
-set_property(SOURCE ${CMAKE_SOURCE_DIR}/solvers/plugin.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+set_property(SOURCE ${CMAKE_SOURCE_DIR}/solvers/plugin_folders.cpp APPEND PROPERTY COMPILE_DEFINITIONS
              SDRE_PLUGIN_RELATIVE_DIR="${SDRE_PLUGIN_RELATIVE_DIR}"
              SDRE_PLUGIN_INSTALL_DIR="${CMAKE_INSTALL_FULL_LIBDIR}/sdre")
 set_property(SOURCE ${CMAKE_SOURCE_DIR}/solvers/library_versions.cpp APPEND PROPERTY
@@ -138,9 +138,25 @@ add_library(sdre INTERFACE)
 target_link_libraries(sdre INTERFACE sdre_experiments)
 add_library(sdre::sdre ALIAS sdre)
 
-add_executable(sdre_cli experiments/cli/main.cpp)
+# --- The programs (experiments/cli/program.hpp) ------------------------------------------------
+# bin/sdre is the static program where SDRE_STATIC_PROGRAM is on, and then hands the commands that
+# need a plugin over to the full program, lib/sdre/sdre-full; otherwise bin/sdre is the full one.
+include(cmake/sdreStaticProgram.cmake)  # SDRE_STATIC_PROGRAM, sdre_static_program_link
+function(sdre_program target kind)
+  add_executable(${target} experiments/cli/main.cpp experiments/cli/${kind}_program.cpp)
+  target_link_libraries(${target} PRIVATE sdre_experiments sdre_warnings)
+endfunction()
+if(SDRE_STATIC_PROGRAM)
+  sdre_program(sdre_cli static)
+  target_link_libraries(sdre_cli PRIVATE sdre_static_program_link)
+  sdre_program(sdre_full full)
+  set_target_properties(sdre_full PROPERTIES OUTPUT_NAME sdre-full
+                                             RUNTIME_OUTPUT_DIRECTORY ${SDRE_PLUGIN_BUILD_DIR})
+  add_dependencies(sdre_cli sdre_full)  # whatever runs bin/sdre can hand over to it
+else()
+  sdre_program(sdre_cli full)
+endif()
 set_target_properties(sdre_cli PROPERTIES OUTPUT_NAME sdre)
-target_link_libraries(sdre_cli PRIVATE sdre_experiments sdre_warnings)
 
 # --- Install: libraries, headers, `sdre`, plots and data, the CMake package sdre::sdre ---------
 include(cmake/sdreInstall.cmake)

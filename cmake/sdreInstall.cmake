@@ -2,7 +2,7 @@
 #   P/lib/libsdre_{solvers,core,analysis,experiments}.a
 #   P/include/sdre/{core,solvers,analysis,experiments}/*.hpp and P/include/sdre/sdre/version.hpp:
 #       the layout the code includes them with (#include "core/arm_model.hpp"), under include/sdre
-#   P/bin/sdre
+#   P/bin/sdre, and P/lib/sdre/sdre-full when bin/sdre is the static program
 #   P/lib/sdre/libsdre_{ipopt,nlopt}.so: the plugins (solvers/plugin.hpp), opened on first use
 #   P/share/sdre/{plots,data,experiments}: what the reports and the commands read at run time
 #       (found by analysis/resources.hpp), and a revision stamp
@@ -40,6 +40,11 @@ install(TARGETS sdre_solvers sdre_core sdre_analysis sdre_experiments sdre
 install(FILES ${CMAKE_BINARY_DIR}/generated/sdre/version.hpp
         DESTINATION ${SDRE_INSTALL_INCLUDEDIR}/sdre)
 install(TARGETS sdre_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# The full program beside the plugins, where the static bin/sdre looks for it
+# (experiments/cli/program.hpp).
+if(SDRE_STATIC_PROGRAM)
+  install(TARGETS sdre_full RUNTIME DESTINATION ${CMAKE_INSTALL_LIBDIR}/sdre)
+endif()
 # The plugins (solvers/plugin.hpp), where bin/sdre and the configured install dir look for them.
 install(TARGETS sdre_ipopt sdre_nlopt LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/sdre)
 

@@ -20,23 +20,10 @@ namespace fs = std::filesystem;
 static_assert(std::is_standard_layout_v<IpoptPlugin> && std::is_standard_layout_v<NloptPlugin>,
               "a table's first member, its identity, must be readable through a pointer to it");
 
-// The folder of the running executable, empty if /proc/self/exe cannot be read.
-fs::path executable_dir() {
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (ec) return {};
-  return exe.parent_path();
-}
-
 std::vector<fs::path> search_dirs() {
   const char* env = std::getenv(kPluginDirVariable);
   if (env != nullptr && *env != '\0') return {fs::path(env)};
-  std::vector<fs::path> dirs;
-  const fs::path exe_dir = executable_dir();
-  if (!exe_dir.empty()) dirs.push_back((exe_dir / SDRE_PLUGIN_RELATIVE_DIR).lexically_normal());
-  const fs::path installed(SDRE_PLUGIN_INSTALL_DIR);
-  if (dirs.empty() || installed != dirs.front()) dirs.push_back(installed);
-  return dirs;
+  return program_plugin_folders();
 }
 
 std::string identity_words(const PluginIdentity& id) {

@@ -14,12 +14,15 @@
 //   2. EXE/SDRE_PLUGIN_RELATIVE_DIR, EXE the folder of the running executable: the same relative
 //      place in the build tree (build/bin -> build/lib/sdre) and in an install (PREFIX/bin ->
 //      PREFIX/lib/sdre), wherever the install was moved;
-//   3. the configured install location (CMAKE_INSTALL_PREFIX/lib/sdre when sdre was configured).
+//   3. EXE itself, where lib/sdre/sdre-full (experiments/cli/program.hpp) finds them;
+//   4. the configured install location (CMAKE_INSTALL_PREFIX/lib/sdre when sdre was configured).
 // A plugin is opened once per process and never closed. Its entry point returns a table of
 // functions (solvers/detail/plugin_api.hpp) stamped with the interface number, the sdre version
 // and the git revision it was built from; a table from another build is refused.
+#include <filesystem>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace sdre {
 
@@ -35,6 +38,10 @@ inline constexpr const char* kPluginDirVariable = "SDRE_PLUGIN_DIR";
 namespace detail {
 
 struct PluginIdentity;
+
+// The plugin folders of rules 2 to 4, in that order, without repeats (solvers/plugin_folders.cpp;
+// no dlopen, so that the static sdre can look up sdre-full by the same rules).
+std::vector<std::filesystem::path> program_plugin_folders();
 
 // Opens `file_name` by the rules above, calls its extern "C" `entry_point` (a function without
 // arguments returning a pointer to a table whose first member is a PluginIdentity) and checks

@@ -179,12 +179,13 @@ void care_residual_kernel(const double* a, Eigen::Index lda, const double* g, Ei
 struct RegistryEntry {
   const char* name;
   std::unique_ptr<RiccatiSolver> (*make)(const RiccatiSettings&);
+  bool uses_plugin;  // solvers/plugin.hpp
 };
 
 constexpr RegistryEntry kRegistry[] = {
-    {"schur", &detail::make_schur_riccati_solver},
-    {"newton-kleinman", &detail::make_newton_kleinman_riccati_solver},
-    {"ipopt-lmi", &detail::make_ipopt_lmi_riccati_solver},
+    {"schur", &detail::make_schur_riccati_solver, false},
+    {"newton-kleinman", &detail::make_newton_kleinman_riccati_solver, false},
+    {"ipopt-lmi", &detail::make_ipopt_lmi_riccati_solver, true},
 };
 
 }  // namespace
@@ -598,6 +599,13 @@ std::vector<std::string> riccati_solver_names() {
   std::vector<std::string> names;
   for (const RegistryEntry& e : kRegistry) names.emplace_back(e.name);
   return names;
+}
+
+bool riccati_solver_uses_plugin(std::string_view name) {
+  for (const RegistryEntry& e : kRegistry) {
+    if (name == e.name) return e.uses_plugin;
+  }
+  return false;
 }
 
 std::unique_ptr<RiccatiSolver> make_riccati_solver(std::string_view name,

@@ -258,6 +258,9 @@ class RiccatiSolver {
 
 // The backends the registry knows, in registry order: "schur", "newton-kleinman", "ipopt-lmi".
 std::vector<std::string> riccati_solver_names();
+// Whether the backend of that name runs in a plugin (solvers/plugin.hpp): "ipopt-lmi". False for
+// an unknown name, which make_riccati_solver() refuses.
+bool riccati_solver_uses_plugin(std::string_view name);
 // Throws std::invalid_argument for an unknown name, listing the known ones.
 std::unique_ptr<RiccatiSolver> make_riccati_solver(std::string_view name,
                                                    RiccatiSettings settings = {});

@@ -8,8 +8,12 @@ target_link_libraries(sdre_tests PRIVATE sdre_experiments Catch2::Catch2WithMain
 target_compile_definitions(sdre_tests PRIVATE
   SDRE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   SDRE_SYSTEM_PYTHON="${SDRE_SYSTEM_PYTHON}"
-  SDRE_CLI_PATH="$<TARGET_FILE:sdre_cli>")
+  SDRE_CLI_PATH="$<TARGET_FILE:sdre_cli>"
+  SDRE_STATIC_PROGRAM=$<BOOL:${SDRE_STATIC_PROGRAM}>)
 add_dependencies(sdre_tests sdre_cli)
+if(SDRE_STATIC_PROGRAM)
+  target_compile_definitions(sdre_tests PRIVATE SDRE_FULL_PROGRAM_PATH="$<TARGET_FILE:sdre_full>")
+endif()
 catch_discover_tests(sdre_tests WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
 
 # --- The install tree and a consumer of the installed package (tests/install) ----------------

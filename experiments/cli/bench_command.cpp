@@ -20,6 +20,7 @@
 #include "analysis/resources.hpp"
 #include "core/controller.hpp"
 #include "experiments/cli/commands.hpp"
+#include "experiments/cli/program.hpp"
 #include "experiments/json_io.hpp"
 #include "sdre/version.hpp"
 #include "solvers/carex.hpp"
@@ -234,7 +235,9 @@ Series thinned(const Series& s, std::size_t stride) {
 }
 
 void run_bench(const BenchOptions& o) {
+  // Both time every backend, ipopt-lmi included.
   if (o.what == "carex") {
+    need_plugins("the ipopt-lmi backend");
     run_carex(o.json);
     return;
   }
@@ -244,6 +247,7 @@ void run_bench(const BenchOptions& o) {
   }
   if (o.repetitions < 1) throw std::invalid_argument("--repetitions must be >= 1");
   if (o.samples < 2) throw std::invalid_argument("--samples must be >= 2");
+  need_plugins("the ipopt-lmi backend");
   std::string data = o.data;
   if (data.empty()) {
     const ResourceLookup problem = locate_resource(kShippedProblem);

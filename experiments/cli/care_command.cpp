@@ -14,6 +14,7 @@
 
 #include "experiments/care_problem.hpp"
 #include "experiments/cli/commands.hpp"
+#include "experiments/cli/program.hpp"
 #include "experiments/json_io.hpp"
 #include "solvers/riccati_solver.hpp"
 
@@ -27,6 +28,8 @@ struct CareOptions {
 };
 
 void run_care(const CareOptions& options) {
+  if (riccati_solver_uses_plugin(options.backend))
+    need_plugins("the " + options.backend + " backend");
   auto solver = make_riccati_solver(options.backend);  // unknown name: invalid_argument
   std::ifstream in(options.file, std::ios::binary);
   if (!in) throw std::invalid_argument(options.file + ": cannot open the problem file");

@@ -16,6 +16,7 @@
 #include "analysis/region_certificate.hpp"
 #include "analysis/trajectory.hpp"
 #include "experiments/cli/commands.hpp"
+#include "experiments/cli/program.hpp"
 #include "experiments/experiment_runner.hpp"
 #include "experiments/json_io.hpp"
 #include "experiments/run_outputs.hpp"
@@ -401,6 +402,7 @@ void add_certify_command(CLI::App& app) {
   cmd->add_flag("--json", options->json, "With --state: print JSON");
   cmd->add_flag("--force", options->force, "With --out: overwrite an existing output directory");
   cmd->callback([options] {
+    need_plugins("the LMI margins of sdre certify (Ipopt)");
     const ExperimentConfig config = load_experiment_file(options->experiment);
     if (!options->state.empty()) {
       certify_state(config, *options);

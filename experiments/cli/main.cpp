@@ -1,14 +1,17 @@
-// sdre: SDRE control of tendon-driven arms. `sdre --help` lists the sub-commands.
+// sdre: SDRE control of tendon-driven arms. `sdre --help` lists the sub-commands. Built twice,
+// as the static and the full program (experiments/cli/program.hpp).
 #include <CLI/CLI.hpp>
 #include <iostream>
 #include <string>
 
 #include "experiments/cli/commands.hpp"
+#include "experiments/cli/program.hpp"
 #include "sdre/version.hpp"
 #include "solvers/plugin.hpp"
 
 int main(int argc, char** argv) {
   try {  // also around the set-up: building the command line allocates
+    sdre::cli::start_program(argc, argv);
     CLI::App app{"sdre: state-dependent Riccati equation control of tendon-driven robot arms"};
     app.set_version_flag(
         "--version", std::string("sdre ") + sdre::kVersion + " (git " + sdre::kGitRevision + ")");

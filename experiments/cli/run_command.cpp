@@ -10,8 +10,10 @@
 
 #include "analysis/report.hpp"
 #include "experiments/cli/commands.hpp"
+#include "experiments/cli/program.hpp"
 #include "experiments/experiment_runner.hpp"
 #include "experiments/run_outputs.hpp"
+#include "solvers/riccati_solver.hpp"
 
 namespace sdre::cli {
 
@@ -31,6 +33,10 @@ struct RunCommandOptions {
 
 void run(const RunCommandOptions& options) {
   const ExperimentConfig config = load_experiment_file(options.experiment);
+  for (const ControllerConfig& controller : config.controllers) {
+    if (riccati_solver_uses_plugin(controller.backend))
+      need_plugins("the " + controller.backend + " backend of controller " + controller.name);
+  }
   prepare_output_directory(options.out, options.force);
   const ExperimentSetup setup = make_experiment_setup(config);
 

@@ -9,6 +9,7 @@
 #include <memory>
 
 #include "experiments/cli/commands.hpp"
+#include "experiments/cli/program.hpp"
 #include "experiments/run_outputs.hpp"
 #include "experiments/tuning_outputs.hpp"
 #include "experiments/tuning_study.hpp"
@@ -34,6 +35,7 @@ std::string seconds_text(const nlohmann::json& v) {
 }
 
 void tune(const TuneCommandOptions& options) {
+  need_plugins("sdre tune (NLopt)");  // before the study file: its algorithms are checked by NLopt
   const TuningStudyConfig study = load_tuning_study(options.study);
   prepare_output_directory(options.out, options.force);
 

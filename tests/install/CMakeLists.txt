@@ -8,7 +8,8 @@ set(work ${CMAKE_CURRENT_BINARY_DIR}/work)
 set(prefix ${work}/prefix)
 set(driver ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DWORK_DIR=${work} -DPREFIX=${prefix}
            -DCONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
-           -DGENERATOR=${CMAKE_GENERATOR} -DCXX_COMPILER=${CMAKE_CXX_COMPILER})
+           -DGENERATOR=${CMAKE_GENERATOR} -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
+           -DSTATIC_PROGRAM=${SDRE_STATIC_PROGRAM})
 set(script ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
 
 add_test(NAME install.tree COMMAND ${driver} -DSTEP=install -P ${script})

@@ -29,6 +29,9 @@ if(STEP STREQUAL "install")
             share/sdre/experiments/nakayama2015/paper.yaml)
     expect_file(${PREFIX}/${f})
   endforeach()
+  if(STATIC_PROGRAM)  # the full program the static bin/sdre hands plugin commands to
+    expect_file(${PREFIX}/lib/sdre/sdre-full)
+  endif()
   # Relocatable: no path of the build or source tree in the package.
   file(READ ${PREFIX}/lib/cmake/sdre/sdreTargets.cmake targets)
   string(FIND "${targets}" "${BUILD_DIR}" at)
@@ -55,6 +58,14 @@ elseif(STEP STREQUAL "cli")
   expect_file(${out}/report.html)
   if(NOT output MATCHES "report: +[^\n]*report.html")
     message(FATAL_ERROR "no report from the installed plots:\n${output}")
+  endif()
+  # A plugin command: the installed Ipopt plugin, through the installed sdre-full where bin/sdre
+  # is the static program.
+  file(WRITE ${WORK_DIR}/care.json
+       "{\"A\": [[0,1],[-2,-3]], \"B\": [[0],[1]], \"Q\": [[1,0],[0,1]], \"R\": [[1]]}")
+  run(${PREFIX}/bin/sdre care --backend ipopt-lmi ${WORK_DIR}/care.json)
+  if(NOT output MATCHES "status +solved")
+    message(FATAL_ERROR "the installed sdre did not solve with ipopt-lmi:\n${output}")
   endif()
 else()
   message(FATAL_ERROR "STEP must be install, consumer or cli, not '${STEP}'")

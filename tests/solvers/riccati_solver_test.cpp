@@ -127,6 +127,11 @@ TEST_CASE("registry creates every backend by name and lists them on an unknown n
   const std::vector<std::string> names = sdre::riccati_solver_names();
   REQUIRE(names == std::vector<std::string>{"schur", "newton-kleinman", "ipopt-lmi"});
   for (const std::string& name : names) CHECK(sdre::make_riccati_solver(name)->name() == name);
+  // What the static sdre hands over to sdre-full for (experiments/cli/program.hpp).
+  CHECK(sdre::riccati_solver_uses_plugin("ipopt-lmi"));
+  CHECK_FALSE(sdre::riccati_solver_uses_plugin("schur"));
+  CHECK_FALSE(sdre::riccati_solver_uses_plugin("newton-kleinman"));
+  CHECK_FALSE(sdre::riccati_solver_uses_plugin("lmi"));
   try {
     sdre::make_riccati_solver("lmi");
     FAIL("expected std::invalid_argument");

@@ -39,9 +39,9 @@ struct CommandResult {
   std::string output;  // stdout and stderr
 };
 
-// Runs `sdre <arguments>` (the built executable), capturing stdout and stderr.
-inline CommandResult run_sdre(const std::string& arguments) {
-  const std::string command = std::string(SDRE_CLI_PATH) + " " + arguments + " 2>&1";
+// Runs `program <arguments>` through the shell, capturing stdout and stderr.
+inline CommandResult run_program(const std::string& program, const std::string& arguments) {
+  const std::string command = program + " " + arguments + " 2>&1";
   CommandResult result;
   FILE* pipe = popen(command.c_str(), "r");
   if (pipe == nullptr) return {-1, "popen failed"};
@@ -52,6 +52,11 @@ inline CommandResult run_sdre(const std::string& arguments) {
   const int status = pclose(pipe);
   result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return result;
+}
+
+// Runs `sdre <arguments>` (the built bin/sdre).
+inline CommandResult run_sdre(const std::string& arguments) {
+  return run_program(SDRE_CLI_PATH, arguments);
 }
 
 }  // namespace sdre::test

@@ -1,0 +1,108 @@
+// The static program of experiments/cli/program.hpp: hands a command that needs a plugin over to
+// the full program.
+#include <malloc.h>
+#include <sys/mman.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <iostream>
+#include <stdexcept>
+#include <string>
+
+#include "experiments/cli/program.hpp"
+#include "sdre/version.hpp"
+#include "solvers/plugin.hpp"
+
+namespace sdre {
+namespace cli {
+namespace {
+
+char** g_argv = nullptr;
+void* g_heap_pad = nullptr;  // keep_heap_on_huge_pages()
+
+// Puts the heap the run allocates from on a transparent huge page. On the machines of issue 4 a
+// first touch of a 4 KiB page costs about 11 us, and unmapping it at exit as much again; a 1 s
+// `sdre run` touches about 100 heap pages (the trajectory, the CSV buffer, the YAML trees), where
+// one 2 MiB page costs 0.1-0.4 ms (benchmarks/README.md). glibc's malloc is already initialised
+// here (the static start-up allocates), so this only arranges where its next memory comes from,
+// with mallopt() and one allocation:
+//   - large blocks come from the heap, not from mmap, and the heap is never trimmed;
+//   - the heap grows by enough that it reaches 4 MiB past the next 2 MiB boundary B;
+//   - g_heap_pad, which fills the top of the heap up to just below B, is never freed: it is address
+//     space, not memory (only its header is written); freed, it would merge back into the top
+//     and the next allocations would again come from below B;
+//   - [B, B + 4 MiB) is advised MADV_HUGEPAGE before anything there is touched.
+// Where any step does not apply (no THP, a heap that is not contiguous), the run is as before.
+void keep_heap_on_huge_pages() {
+  constexpr std::uintptr_t kHugePage = std::uintptr_t{2} << 20;
+  constexpr std::size_t kAdvised = 2 * kHugePage;
+  mallopt(M_MMAP_THRESHOLD, 64 << 20);
+  mallopt(M_TRIM_THRESHOLD, 128 << 20);
+  mallopt(M_TOP_PAD, static_cast<int>(kAdvised + kHugePage));
+  char* const end = static_cast<char*>(sbrk(0));
+  const auto end_address = reinterpret_cast<std::uintptr_t>(end);
+  const std::size_t top_size = mallinfo2().keepcost;  // the top chunk, which ends at `end`
+  if (end_address == static_cast<std::uintptr_t>(-1) || top_size > end_address) return;
+  char* const boundary = end + (((end_address + kHugePage - 1) & ~(kHugePage - 1)) - end_address);
+  char* const top = end - top_size;
+  constexpr std::ptrdiff_t kHeaders = 64;  // this chunk's and the next top chunk's, below B
+  if (boundary - top <= kHeaders) return;
+  // NOLINTNEXTLINE(cppcoreguidelines-no-malloc): a chunk of malloc's own heap is the point
+  g_heap_pad = std::malloc(static_cast<std::size_t>(boundary - top - kHeaders));
+  if (g_heap_pad == nullptr || static_cast<char*>(sbrk(0)) < boundary + kAdvised) return;
+  madvise(boundary, kAdvised, MADV_HUGEPAGE);
+}
+
+}  // namespace
+
+void start_program(int /*argc*/, char** argv) {
+  g_argv = argv;
+  keep_heap_on_huge_pages();
+}
+
+void need_plugins(const std::string& needed_for) {
+  if (g_argv == nullptr) throw std::logic_error("need_plugins() before start_program()");
+  const std::string identity = std::string("sdre ") + kVersion + " (git " + kGitRevision + ")";
+  std::string tried;
+  for (const std::filesystem::path& folder : detail::program_plugin_folders()) {
+    const std::filesystem::path full = folder / kFullProgramName;
+    if (access(full.c_str(), X_OK) != 0) {
+      tried += "\n  " + full.string() + " (" + std::strerror(errno) + ")";
+      continue;
+    }
+    setenv(kHandoverVariable, identity.c_str(), 1);
+    std::cout.flush();  // whatever execv would otherwise drop
+    execv(full.c_str(), g_argv);
+    tried += "\n  " + full.string() + " (cannot be run: " + std::strerror(errno) + ")";
+    unsetenv(kHandoverVariable);
+  }
+  throw PluginError(std::string("this sdre is the static program, which does not open plugins; ") +
+                    needed_for + " runs in the full program " + kFullProgramName +
+                    ", which was not found; looked in:" + tried +
+                    "\nBuild or install sdre whole (cmake --install puts " + kFullProgramName +
+                    " in lib/sdre, beside the plugins).");
+}
+
+}  // namespace cli
+
+namespace detail {
+
+// This program's load_plugin(), in place of solvers/plugin.cpp's: with this object's definition
+// on the link line, the linker never takes plugin.cpp out of libsdre_solvers.a, and sdre does not
+// call dlopen (a static process cannot share its C library with a plugin's). Reaching it means a
+// command did not call need_plugins() before needing a plugin: an error in words, not a crash.
+const void* load_plugin(const char* file_name, const char* /*entry_point*/,
+                        const char* needed_for) {
+  throw PluginError(std::string("internal error: the static sdre cannot open the plugin ") +
+                    file_name + ", needed for " + needed_for +
+                    ", and the command did not hand over to " + cli::kFullProgramName +
+                    " first (experiments/cli/program.hpp); run lib/sdre/" + cli::kFullProgramName +
+                    " with the same arguments, and please report it");
+}
+
+}  // namespace detail
+}  // namespace sdre
