@@ -5,8 +5,9 @@ same loop in Python (benchmarks/python_sdre_loop.py: SciPy's CARE at every sampl
 per interval). Both are timed in this one script, alternating, so they see the same machine load.
 Prints the medians, the ratios and sdre's per-sample cost split, for the plant integrated by CVODE
 (the default) and by the exact zero-order-hold step (`plant: {integrator: exact}`); also the sample
-loops alone (each program's own loop timer) and `sdre --version` (the process start and dynamic
-loading that every run pays). With --baseline OTHER_BUILD_DIR, that build's `sdre` is timed in the
+loops alone (each program's own loop timer) and `sdre --version` (the process start, and in the
+static program also its first C++ exception: CLI11 throws to report the version; benchmarks/
+README.md, seventh session). With --baseline OTHER_BUILD_DIR, that build's `sdre` is timed in the
 same alternation too and reported under "baseline", against the same Python medians.
 
 usage: compare_python_loop.py [BUILD_DIR] [--repeats N] [--baseline OTHER_BUILD_DIR]  (make bench-loop)

@@ -9,6 +9,8 @@
 # solvers/plugin.hpp) use it too, and two copies in one process would not share their state. An
 # exception thrown by one copy and caught by the other leaves std::uncaught_exceptions() wrong in
 # both, and exceptions cross the plugin table both ways (benchmarks/README.md, fast-loop).
+# The static bin/sdre links everything statically and opens no plugin
+# (cmake/sdreStaticProgram.cmake).
 # Only the build uses these targets: an installed package links the shared libraries (the
 # $<INSTALL_INTERFACE> of each library in CMakeLists.txt), so that its consumers need no archives.
 set(sdre_static_archives "")
