@@ -19,6 +19,10 @@ option(SDRE_STATIC_PROGRAM "Link bin/sdre statically; commands that need a plugi
 if(SDRE_STATIC_PROGRAM AND (SDRE_SANITIZE OR SDRE_FUZZ))
   message(FATAL_ERROR "SDRE_STATIC_PROGRAM cannot be combined with SDRE_SANITIZE or SDRE_FUZZ")
 endif()
+if(SDRE_STATIC_PROGRAM AND NOT SDRE_STATIC_DEPS)
+  message(FATAL_ERROR "SDRE_STATIC_PROGRAM needs SDRE_STATIC_DEPS (the static archives of "
+                      "SUNDIALS, yaml-cpp, LAPACK, BLAS, SLICOT and the Fortran runtime)")
+endif()
 
 add_library(sdre_static_program_link INTERFACE)
 if(SDRE_STATIC_PROGRAM)
