@@ -87,7 +87,8 @@ target_link_libraries(sdre_solvers PUBLIC Eigen3::Eigen
           Threads::Threads ${CMAKE_DL_LIBS})
 # Where the programs look for the plugins (rules 2 to 4 of solvers/plugin.hpp), and the
 # versions of the libraries in them (solvers/library_versions.cpp).
-set_property(SOURCE ${CMAKE_SOURCE_DIR}/solvers/plugin_folders.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+set_property(SOURCE ${CMAKE_SOURCE_DIR}/solvers/plugin_folders.cpp
+             APPEND PROPERTY COMPILE_DEFINITIONS
              SDRE_PLUGIN_RELATIVE_DIR="${SDRE_PLUGIN_RELATIVE_DIR}"
              SDRE_PLUGIN_INSTALL_DIR="${CMAKE_INSTALL_FULL_LIBDIR}/sdre")
 set_property(SOURCE ${CMAKE_SOURCE_DIR}/solvers/library_versions.cpp APPEND PROPERTY
