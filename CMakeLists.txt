@@ -85,7 +85,7 @@ target_link_libraries(sdre_solvers PUBLIC Eigen3::Eigen
   PRIVATE $<BUILD_INTERFACE:sdre_run_deps>
           "$<INSTALL_INTERFACE:LAPACK::LAPACK;SUNDIALS::cvode;SUNDIALS::nvecserial;SUNDIALS::sunmatrixdense;SUNDIALS::sunlinsoldense>"
           Threads::Threads ${CMAKE_DL_LIBS})
-# Where the programs look for the plugins (rules 2 to 4 of solvers/plugin.hpp), and the
+# Where the programs look for the plugins (rules 2 and 3 of solvers/plugin.hpp), and the
 # versions of the libraries in them (solvers/library_versions.cpp).
 set_property(SOURCE ${CMAKE_SOURCE_DIR}/solvers/plugin_folders.cpp
              APPEND PROPERTY COMPILE_DEFINITIONS
@@ -142,12 +142,12 @@ add_library(sdre::sdre ALIAS sdre)
 # --- The programs (experiments/cli/program.hpp) ------------------------------------------------
 # bin/sdre is the static program where SDRE_STATIC_PROGRAM is on, and then hands the commands that
 # need a plugin over to the full program, lib/sdre/sdre-full; otherwise bin/sdre is the full one.
-include(cmake/sdreStaticProgram.cmake)  # SDRE_STATIC_PROGRAM, sdre_static_program_link
+include(cmake/sdreStaticProgram.cmake)  # sdre_static_program, sdre_static_program_link
 function(sdre_program target kind)
   add_executable(${target} experiments/cli/main.cpp experiments/cli/${kind}_program.cpp)
   target_link_libraries(${target} PRIVATE sdre_experiments sdre_warnings)
 endfunction()
-if(SDRE_STATIC_PROGRAM)
+if(sdre_static_program)
   sdre_program(sdre_cli static)
   target_link_libraries(sdre_cli PRIVATE sdre_static_program_link)
   sdre_program(sdre_full full)

@@ -42,7 +42,7 @@ install(FILES ${CMAKE_BINARY_DIR}/generated/sdre/version.hpp
 install(TARGETS sdre_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # The full program beside the plugins, where the static bin/sdre looks for it
 # (experiments/cli/program.hpp).
-if(SDRE_STATIC_PROGRAM)
+if(sdre_static_program)
   install(TARGETS sdre_full RUNTIME DESTINATION ${CMAKE_INSTALL_LIBDIR}/sdre)
 endif()
 # The plugins (solvers/plugin.hpp), where bin/sdre and the configured install dir look for them.

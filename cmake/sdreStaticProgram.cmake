@@ -1,31 +1,49 @@
-# SDRE_STATIC_PROGRAM: bin/sdre linked with -static (experiments/cli/program.hpp). A process of it
-# starts without the dynamic loader and maps one file: on the machines of issue 4, where a page
-# fault costs about 11 us, that is about 3 ms of a 15 ms `sdre run` (benchmarks/README.md).
-# Default ON where the other run-time libraries are static already (SDRE_STATIC_DEPS) and glibc's
-# and libstdc++'s archives link; OFF under the sanitizers (their runtimes are shared libraries).
+# SDRE_STATIC_PROGRAM (AUTO, ON or OFF): bin/sdre linked with -static (experiments/cli/program.hpp).
+# A process of it starts without the dynamic loader and maps one file: on the machines of issue 4,
+# where a page fault costs about 11 us, that is about 3 ms of a 15 ms `sdre run`
+# (benchmarks/README.md). AUTO, the default, is decided at every configure: on where the other
+# run-time libraries are static already (SDRE_STATIC_DEPS) and glibc's and libstdc++'s archives
+# link, off under the sanitizers (their runtimes are shared libraries). Defines
+#   sdre_static_program        the decision, for the rest of the build
+#   sdre_static_program_link   the link options of the static program
 include(CheckCXXSourceCompiles)
 
-set(sdre_static_program_default OFF)
+set(SDRE_STATIC_PROGRAM AUTO CACHE STRING
+    "bin/sdre linked -static, plugin commands in lib/sdre/sdre-full: AUTO, ON or OFF")
+set_property(CACHE SDRE_STATIC_PROGRAM PROPERTY STRINGS AUTO ON OFF)
+string(TOUPPER "${SDRE_STATIC_PROGRAM}" sdre_static_program_choice)
+if(NOT sdre_static_program_choice MATCHES "^(AUTO|ON|OFF)$")
+  message(FATAL_ERROR "SDRE_STATIC_PROGRAM is '${SDRE_STATIC_PROGRAM}': expected AUTO, ON or OFF")
+endif()
+
+set(sdre_static_program_possible OFF)
 if(SDRE_STATIC_DEPS AND NOT SDRE_SANITIZE AND NOT SDRE_FUZZ)
   set(CMAKE_REQUIRED_LINK_OPTIONS -static)
   check_cxx_source_compiles("#include <iostream>\nint main() { std::cout << 1; }"
                             SDRE_STATIC_LINK_WORKS)
   unset(CMAKE_REQUIRED_LINK_OPTIONS)
-  if(SDRE_STATIC_LINK_WORKS)
-    set(sdre_static_program_default ON)
+  set(sdre_static_program_possible ${SDRE_STATIC_LINK_WORKS})
+endif()
+if(sdre_static_program_choice STREQUAL "AUTO")
+  set(sdre_static_program ${sdre_static_program_possible})
+elseif(sdre_static_program_choice STREQUAL "ON")
+  if(SDRE_SANITIZE OR SDRE_FUZZ)
+    message(FATAL_ERROR "SDRE_STATIC_PROGRAM=ON cannot be combined with SDRE_SANITIZE or "
+                        "SDRE_FUZZ (use AUTO or OFF)")
+  elseif(NOT SDRE_STATIC_DEPS)
+    message(FATAL_ERROR "SDRE_STATIC_PROGRAM=ON needs SDRE_STATIC_DEPS (the static archives of "
+                        "SUNDIALS, yaml-cpp, LAPACK, BLAS, SLICOT and the Fortran runtime)")
+  elseif(NOT sdre_static_program_possible)
+    message(FATAL_ERROR "SDRE_STATIC_PROGRAM=ON: a program linked with -static does not link here "
+                        "(glibc's and libstdc++'s archives: libc6-dev, libstdc++-12-dev)")
   endif()
-endif()
-option(SDRE_STATIC_PROGRAM "Link bin/sdre statically; commands that need a plugin then run in lib/sdre/sdre-full" ${sdre_static_program_default})
-if(SDRE_STATIC_PROGRAM AND (SDRE_SANITIZE OR SDRE_FUZZ))
-  message(FATAL_ERROR "SDRE_STATIC_PROGRAM cannot be combined with SDRE_SANITIZE or SDRE_FUZZ")
-endif()
-if(SDRE_STATIC_PROGRAM AND NOT SDRE_STATIC_DEPS)
-  message(FATAL_ERROR "SDRE_STATIC_PROGRAM needs SDRE_STATIC_DEPS (the static archives of "
-                      "SUNDIALS, yaml-cpp, LAPACK, BLAS, SLICOT and the Fortran runtime)")
+  set(sdre_static_program ON)
+else()
+  set(sdre_static_program OFF)
 endif()
 
 add_library(sdre_static_program_link INTERFACE)
-if(SDRE_STATIC_PROGRAM)
+if(sdre_static_program)
   message(STATUS "sdre: bin/sdre is static, lib/sdre/sdre-full runs the plugin commands (SDRE_STATIC_PROGRAM)")
   # libgfortran (LAPACK's Fortran runtime) calls these through weak references, which do not pull
   # them out of libc.a: without -u they are null, and the first Fortran unit closed at exit jumps

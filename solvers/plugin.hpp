@@ -13,9 +13,9 @@
 //   1. $SDRE_PLUGIN_DIR when it is set and not empty (then the only place looked);
 //   2. EXE/SDRE_PLUGIN_RELATIVE_DIR, EXE the folder of the running executable: the same relative
 //      place in the build tree (build/bin -> build/lib/sdre) and in an install (PREFIX/bin ->
-//      PREFIX/lib/sdre), wherever the install was moved;
-//   3. EXE itself, where lib/sdre/sdre-full (experiments/cli/program.hpp) finds them;
-//   4. the configured install location (CMAKE_INSTALL_PREFIX/lib/sdre when sdre was configured).
+//      PREFIX/lib/sdre), wherever the install was moved. For the full program sdre-full
+//      (experiments/cli/program.hpp), which lives beside the plugins, EXE itself;
+//   3. the configured install location (CMAKE_INSTALL_PREFIX/lib/sdre when sdre was configured).
 // A plugin is opened once per process and never closed. Its entry point returns a table of
 // functions (solvers/detail/plugin_api.hpp) stamped with the interface number, the sdre version
 // and the git revision it was built from; a table from another build is refused.
@@ -39,7 +39,10 @@ namespace detail {
 
 struct PluginIdentity;
 
-// The plugin folders of rules 2 to 4, in that order, without repeats (solvers/plugin_folders.cpp;
+// The file name of the full program (experiments/cli/program.hpp), in the plugin folder.
+inline constexpr const char* kFullProgramFile = "sdre-full";
+
+// The plugin folders of rules 2 and 3, in that order, without repeats (solvers/plugin_folders.cpp;
 // no dlopen, so that the static sdre can look up sdre-full by the same rules).
 std::vector<std::filesystem::path> program_plugin_folders();
 

@@ -1,4 +1,4 @@
-// Rules 2 to 4 of solvers/plugin.hpp. Apart from plugin.cpp, which opens the plugins with dlopen:
+// Rules 2 and 3 of solvers/plugin.hpp. Apart from plugin.cpp, which opens the plugins with dlopen:
 // the static sdre (experiments/cli/static_program.cpp) links this file, not that one.
 #include <algorithm>
 #include <system_error>
@@ -17,8 +17,9 @@ std::vector<std::filesystem::path> program_plugin_folders() {
   std::error_code ec;
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
   if (!ec) {
-    add((exe.parent_path() / SDRE_PLUGIN_RELATIVE_DIR).lexically_normal());
-    add(exe.parent_path());
+    add(exe.filename() == kFullProgramFile
+            ? exe.parent_path()
+            : (exe.parent_path() / SDRE_PLUGIN_RELATIVE_DIR).lexically_normal());
   }
   add(fs::path(SDRE_PLUGIN_INSTALL_DIR));
   return folders;

@@ -9,9 +9,9 @@ target_compile_definitions(sdre_tests PRIVATE
   SDRE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   SDRE_SYSTEM_PYTHON="${SDRE_SYSTEM_PYTHON}"
   SDRE_CLI_PATH="$<TARGET_FILE:sdre_cli>"
-  SDRE_STATIC_PROGRAM=$<BOOL:${SDRE_STATIC_PROGRAM}>)
+  SDRE_STATIC_PROGRAM=$<BOOL:${sdre_static_program}>)
 add_dependencies(sdre_tests sdre_cli)
-if(SDRE_STATIC_PROGRAM)
+if(sdre_static_program)
   target_compile_definitions(sdre_tests PRIVATE SDRE_FULL_PROGRAM_PATH="$<TARGET_FILE:sdre_full>")
 endif()
 catch_discover_tests(sdre_tests WORKING_DIRECTORY ${CMAKE_BINARY_DIR})

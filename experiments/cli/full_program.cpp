@@ -12,7 +12,7 @@ namespace sdre::cli {
 
 void start_program(int /*argc*/, char** argv) {
   const char* by = std::getenv(kHandoverVariable);
-  if (by == nullptr) return;
+  if (by == nullptr || *by == '\0') return;
   const std::string handed_over_by = by;
   unsetenv(kHandoverVariable);  // not for the report's Python, nor a command this one starts
   const std::string mine = std::string("sdre ") + kVersion + " (git " + kGitRevision + ")";
@@ -20,7 +20,8 @@ void start_program(int /*argc*/, char** argv) {
     std::error_code ec;
     const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
     throw PluginError((ec ? std::string(kFullProgramName) : self.string()) +
-                      " is from another build than the sdre that handed the command over to it (" +
+                      " is from another build than the sdre that handed the command over to it "
+                      "(invoked as " +
                       argv[0] + "): this is " + mine + ", that is " + handed_over_by +
                       "; rebuild or reinstall sdre whole");
   }

@@ -16,10 +16,12 @@
 // never loads the dynamic loader, and every other command works as before.
 #include <string>
 
+#include "solvers/plugin.hpp"
+
 namespace sdre::cli {
 
-// The full program's file name, in the plugin folders (rules 2 to 4 of solvers/plugin.hpp).
-inline constexpr const char* kFullProgramName = "sdre-full";
+// The full program's file name, in the plugin folder (rules 2 and 3 of solvers/plugin.hpp).
+inline constexpr const char* kFullProgramName = detail::kFullProgramFile;
 // Set by the static program for the full program it hands over to: "sdre VERSION (git REV)",
 // which the full program checks against its own (a full program of another build is an error).
 inline constexpr const char* kHandoverVariable = "SDRE_HANDED_OVER_BY";

@@ -84,7 +84,7 @@ void need_plugins(const std::string& needed_for) {
                     needed_for + " runs in the full program " + kFullProgramName +
                     ", which was not found; looked in:" + tried +
                     "\nBuild or install sdre whole (cmake --install puts " + kFullProgramName +
-                    " in lib/sdre, beside the plugins).");
+                    " beside the plugins, in LIBDIR/sdre).");
 }
 
 }  // namespace cli
@@ -100,8 +100,8 @@ const void* load_plugin(const char* file_name, const char* /*entry_point*/,
   throw PluginError(std::string("internal error: the static sdre cannot open the plugin ") +
                     file_name + ", needed for " + needed_for +
                     ", and the command did not hand over to " + cli::kFullProgramName +
-                    " first (experiments/cli/program.hpp); run lib/sdre/" + cli::kFullProgramName +
-                    " with the same arguments, and please report it");
+                    " first (experiments/cli/program.hpp); run " + cli::kFullProgramName +
+                    " (beside the plugins) with the same arguments, and please report it");
 }
 
 }  // namespace detail

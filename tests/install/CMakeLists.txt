@@ -9,7 +9,7 @@ set(prefix ${work}/prefix)
 set(driver ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DWORK_DIR=${work} -DPREFIX=${prefix}
            -DCONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
            -DGENERATOR=${CMAKE_GENERATOR} -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
-           -DSTATIC_PROGRAM=${SDRE_STATIC_PROGRAM})
+           -DSTATIC_PROGRAM=${sdre_static_program})
 set(script ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
 
 add_test(NAME install.tree COMMAND ${driver} -DSTEP=install -P ${script})
