@@ -1,6 +1,5 @@
 // Rules 2 and 3 of solvers/plugin.hpp. Apart from plugin.cpp, which opens the plugins with dlopen:
 // the static sdre (experiments/cli/static_program.cpp) links this file, not that one.
-#include <algorithm>
 #include <system_error>
 
 #include "solvers/plugin.hpp"
@@ -10,18 +9,15 @@ namespace sdre::detail {
 std::vector<std::filesystem::path> program_plugin_folders() {
   namespace fs = std::filesystem;
   std::vector<fs::path> folders;
-  const auto add = [&folders](const fs::path& folder) {
-    if (std::find(folders.begin(), folders.end(), folder) == folders.end())
-      folders.push_back(folder);
-  };
   std::error_code ec;
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
   if (!ec) {
-    add(exe.filename() == kFullProgramFile
-            ? exe.parent_path()
-            : (exe.parent_path() / SDRE_PLUGIN_RELATIVE_DIR).lexically_normal());
+    folders.push_back(exe.filename() == kFullProgramFile
+                          ? exe.parent_path()
+                          : (exe.parent_path() / SDRE_PLUGIN_RELATIVE_DIR).lexically_normal());
   }
-  add(fs::path(SDRE_PLUGIN_INSTALL_DIR));
+  const fs::path installed(SDRE_PLUGIN_INSTALL_DIR);
+  if (folders.empty() || folders.front() != installed) folders.push_back(installed);
   return folders;
 }
 

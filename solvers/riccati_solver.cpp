@@ -601,18 +601,25 @@ std::vector<std::string> riccati_solver_names() {
   return names;
 }
 
-bool riccati_solver_uses_plugin(std::string_view name) {
+namespace {
+
+const RegistryEntry* registry_entry(std::string_view name) {
   for (const RegistryEntry& e : kRegistry) {
-    if (name == e.name) return e.uses_plugin;
+    if (name == e.name) return &e;
   }
-  return false;
+  return nullptr;
+}
+
+}  // namespace
+
+bool riccati_solver_uses_plugin(std::string_view name) {
+  const RegistryEntry* e = registry_entry(name);
+  return e != nullptr && e->uses_plugin;
 }
 
 std::unique_ptr<RiccatiSolver> make_riccati_solver(std::string_view name,
                                                    RiccatiSettings settings) {
-  for (const RegistryEntry& e : kRegistry) {
-    if (name == e.name) return e.make(settings);
-  }
+  if (const RegistryEntry* e = registry_entry(name)) return e->make(settings);
   std::string known;
   for (const RegistryEntry& e : kRegistry)
     known += (known.empty() ? "'" : ", '") + std::string(e.name) + "'";

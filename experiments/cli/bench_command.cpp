@@ -235,9 +235,8 @@ Series thinned(const Series& s, std::size_t stride) {
 }
 
 void run_bench(const BenchOptions& o) {
-  // Both time every backend, ipopt-lmi included.
+  need_plugins("the ipopt-lmi backend");  // both benchmarks time every backend
   if (o.what == "carex") {
-    need_plugins("the ipopt-lmi backend");
     run_carex(o.json);
     return;
   }
@@ -247,7 +246,6 @@ void run_bench(const BenchOptions& o) {
   }
   if (o.repetitions < 1) throw std::invalid_argument("--repetitions must be >= 1");
   if (o.samples < 2) throw std::invalid_argument("--samples must be >= 2");
-  need_plugins("the ipopt-lmi backend");
   std::string data = o.data;
   if (data.empty()) {
     const ResourceLookup problem = locate_resource(kShippedProblem);

@@ -5,7 +5,6 @@
 #include <system_error>
 
 #include "experiments/cli/program.hpp"
-#include "sdre/version.hpp"
 #include "solvers/plugin.hpp"
 
 namespace sdre::cli {
@@ -15,7 +14,7 @@ void start_program(int /*argc*/, char** argv) {
   if (by == nullptr || *by == '\0') return;
   const std::string handed_over_by = by;
   unsetenv(kHandoverVariable);  // not for the report's Python, nor a command this one starts
-  const std::string mine = std::string("sdre ") + kVersion + " (git " + kGitRevision + ")";
+  const std::string mine = program_identity();
   if (handed_over_by != mine) {
     std::error_code ec;
     const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);

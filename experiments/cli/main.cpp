@@ -6,15 +6,13 @@
 
 #include "experiments/cli/commands.hpp"
 #include "experiments/cli/program.hpp"
-#include "sdre/version.hpp"
 #include "solvers/plugin.hpp"
 
 int main(int argc, char** argv) {
   try {  // also around the set-up: building the command line allocates
     sdre::cli::start_program(argc, argv);
     CLI::App app{"sdre: state-dependent Riccati equation control of tendon-driven robot arms"};
-    app.set_version_flag(
-        "--version", std::string("sdre ") + sdre::kVersion + " (git " + sdre::kGitRevision + ")");
+    app.set_version_flag("--version", sdre::cli::program_identity());
     app.require_subcommand(1);
     sdre::cli::add_model_command(app);
     sdre::cli::add_run_command(app);

@@ -16,14 +16,19 @@
 // never loads the dynamic loader, and every other command works as before.
 #include <string>
 
+#include "sdre/version.hpp"
 #include "solvers/plugin.hpp"
 
 namespace sdre::cli {
 
 // The full program's file name, in the plugin folder (rules 2 and 3 of solvers/plugin.hpp).
 inline constexpr const char* kFullProgramName = detail::kFullProgramFile;
-// Set by the static program for the full program it hands over to: "sdre VERSION (git REV)",
-// which the full program checks against its own (a full program of another build is an error).
+// "sdre VERSION (git REV)": what `sdre --version` prints, and the build a handover checks.
+inline std::string program_identity() {
+  return std::string("sdre ") + kVersion + " (git " + kGitRevision + ")";
+}
+// Set by the static program for the full program it hands over to: program_identity(), which the
+// full program checks against its own (a full program of another build is an error).
 inline constexpr const char* kHandoverVariable = "SDRE_HANDED_OVER_BY";
 
 // First thing in main. The static program keeps the command line for need_plugins(); the full

@@ -14,7 +14,6 @@
 #include <string>
 
 #include "experiments/cli/program.hpp"
-#include "sdre/version.hpp"
 #include "solvers/plugin.hpp"
 
 namespace sdre {
@@ -66,7 +65,7 @@ void start_program(int /*argc*/, char** argv) {
 
 void need_plugins(const std::string& needed_for) {
   if (g_argv == nullptr) throw std::logic_error("need_plugins() before start_program()");
-  const std::string identity = std::string("sdre ") + kVersion + " (git " + kGitRevision + ")";
+  const std::string identity = program_identity();
   std::string tried;
   for (const std::filesystem::path& folder : detail::program_plugin_folders()) {
     const std::filesystem::path full = folder / kFullProgramName;
