@@ -68,7 +68,7 @@ RiccatiStatus SchurCare::solve(const PreparedCare& care, const RiccatiSettings& 
                                Eigen::MatrixXd& x, double& rcond, std::string& detail) {
   const int n = care.n;
   resize(n);
-  const Eigen::MatrixXd& a = care.problem->A;
+  const Eigen::Ref<const Eigen::MatrixXd>& a = care.problem->A;  // a view, not a copy
   // Norm scaling (SB02MD SCAL = 'G'): X = s X~ solves A^T X~ + X~ A - X~ (s G) X~ + Q / s = 0.
   // s = sqrt(||Q|| / ||G||) rounded to a power of 2 gives both the norm sqrt(||Q|| ||G||), exactly.
   double s = 1.0;

@@ -3,8 +3,11 @@ include(Catch)
 
 # One binary for the suite: every tests/**/*_test.cpp, mirroring the source folders.
 file(GLOB_RECURSE test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
-add_executable(sdre_tests ${test_sources})
+add_executable(sdre_tests ${test_sources} ${CMAKE_CURRENT_SOURCE_DIR}/support/allocation_counter.cpp)
 target_link_libraries(sdre_tests PRIVATE sdre_experiments Catch2::Catch2WithMain sdre_warnings)
+# tests/support/allocation_counter.hpp: malloc, calloc and realloc are counted too (Eigen
+# allocates with std::malloc).
+target_link_options(sdre_tests PRIVATE -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc)
 target_compile_definitions(sdre_tests PRIVATE
   SDRE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   SDRE_SYSTEM_PYTHON="${SDRE_SYSTEM_PYTHON}"

@@ -5,59 +5,20 @@
 #include "solvers/riccati_solver.hpp"
 
 #include <Eigen/Dense>
-#include <atomic>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <complex>
 #include <cstdlib>
 #include <fstream>
 #include <limits>
-#include <new>
 #include <nlohmann/json.hpp>
 #include <numeric>
 #include <random>
 #include <vector>
 
 #include "core/controller.hpp"
+#include "tests/support/allocation_counter.hpp"
 #include "tests/support/paper_sdre.hpp"
-
-namespace {
-
-// Counting global allocator: a test switches counting on around the code it measures.
-// GCC 12 flags free() in the replaced operator delete as mismatched with operator new, though the
-// replacement new below allocates with malloc: a false positive of -Wmismatched-new-delete.
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-
-std::atomic<long> g_allocations{0};
-thread_local bool g_counting = false;
-
-}  // namespace
-
-// A replacement operator new can only allocate with malloc.
-// NOLINTBEGIN(cppcoreguidelines-no-malloc)
-void* operator new(std::size_t size) {
-  if (g_counting) ++g_allocations;
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-// Every non-aligned form is replaced, so that no allocation of another form (Catch2 uses the
-// nothrow one) is freed here with free() after the runtime's own operator new (ASan reports
-// that as an alloc-dealloc mismatch).
-void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
-  if (g_counting) ++g_allocations;
-  return std::malloc(size == 0 ? 1 : size);
-}
-void* operator new[](std::size_t size) { return operator new(size); }
-void* operator new[](std::size_t size, const std::nothrow_t& tag) noexcept {
-  return operator new(size, tag);
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, const std::nothrow_t&) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, const std::nothrow_t&) noexcept { std::free(p); }
-// NOLINTEND(cppcoreguidelines-no-malloc)
 
 namespace {
 
@@ -352,13 +313,15 @@ TEST_CASE("after the first call for a size, solve allocates nothing") {
     for (int k = 1; k < 50; ++k) {
       B = p.B(dq2_at(k));  // same size: no reallocation
       previous = result.X;
-      g_allocations = 0;
-      g_counting = true;
-      solver->solve({p.A, B, p.Q, p.R}, &previous, result);
-      solver->solve({p.A, B, p.Q, p.R}, nullptr, result);
-      g_counting = false;
+      long allocations = 0;
+      {
+        const sdre::test::AllocationCounter counter;
+        solver->solve({p.A, B, p.Q, p.R}, &previous, result);
+        solver->solve({p.A, B, p.Q, p.R}, nullptr, result);
+        allocations = counter.count();
+      }
       REQUIRE(result.ok());
-      CHECK(g_allocations == 0);
+      CHECK(allocations == 0);
     }
   }
 }
