@@ -20,18 +20,18 @@ void require(bool condition, const std::string& message) {
 }
 
 // Absolute link angles φ_j = q_1 + … + q_j of the planar chain.
-Eigen::VectorXd absolute_angles(const Eigen::Ref<const Eigen::VectorXd>& q) {
-  Eigen::VectorXd phi(q.size());
+void absolute_angles(const Eigen::Ref<const Eigen::VectorXd>& q, Eigen::VectorXd& phi) {
+  phi.resize(q.size());
   double sum = 0.0;
   for (Eigen::Index j = 0; j < q.size(); ++j) phi[j] = (sum += q[j]);
-  return phi;
 }
 
-// Jacobian (2×N) of link i's centre of mass. With `wrt >= 0`, its derivative ∂J/∂q_wrt instead.
-Eigen::Matrix2Xd com_jacobian(const std::vector<LinkParameters>& links, const Eigen::VectorXd& phi,
-                              int i, int wrt = -1) {
+// Jacobian (2×N) of link i's centre of mass into `jac`. With `wrt >= 0`, its derivative
+// ∂J/∂q_wrt instead.
+void com_jacobian(const std::vector<LinkParameters>& links, const Eigen::VectorXd& phi, int i,
+                  int wrt, Eigen::Matrix2Xd& jac) {
   const int n = static_cast<int>(links.size());
-  Eigen::Matrix2Xd jac = Eigen::Matrix2Xd::Zero(2, n);
+  jac.setZero(2, n);
   // Segment j of the path to the centre of mass: length L_j for j < i, L_ig for j = i.
   for (int j = 0; j <= i; ++j) {
     const double r = j < i ? links[j].length : links[i].com_distance;
@@ -46,7 +46,84 @@ Eigen::Matrix2Xd com_jacobian(const std::vector<LinkParameters>& links, const Ei
     // Segment j moves with every joint k ≤ j.
     for (int k = 0; k <= j; ++k) jac.col(k) += column;
   }
-  return jac;
+}
+
+// M(q) into `m`.
+void mass_matrix_into(const ArmParameters& p, const Eigen::Ref<const Eigen::VectorXd>& q,
+                      ArmDynamicsWorkspace& w, Eigen::MatrixXd& m) {
+  const auto& links = p.links;
+  const int n = static_cast<int>(links.size());
+  if (p.mass_matrix == MassMatrixForm::kNakayama2015AsPrinted) {
+    const double a1 = links[0].mass * links[0].com_distance * links[0].com_distance +
+                      links[0].mass * links[0].length * links[0].length + links[0].inertia;
+    const double a2 =
+        links[1].mass * links[1].com_distance * links[1].com_distance + links[1].inertia;
+    const double a3 = links[1].mass * links[0].length * links[1].com_distance;
+    const double c = std::cos(q[1]);
+    m.resize(2, 2);
+    m << a1 + a2 + 2 * a3 * c, a2 + a3 * c, a2 + a3 * c, a2;
+    return;
+  }
+  absolute_angles(q, w.phi);
+  m.setZero(n, n);
+  for (int i = 0; i < n; ++i) {
+    com_jacobian(links, w.phi, i, -1, w.com_jacobian);
+    m.noalias() += links[i].mass * w.com_jacobian.transpose() * w.com_jacobian;
+    m.topLeftCorner(i + 1, i + 1).array() += links[i].inertia;  // ω_i = q'_1 + … + q'_i
+  }
+}
+
+// ∂M/∂q_i for i = 0..N−1 into `dm`.
+void mass_matrix_derivatives_into(const ArmParameters& p,
+                                  const Eigen::Ref<const Eigen::VectorXd>& q,
+                                  ArmDynamicsWorkspace& w, std::vector<Eigen::MatrixXd>& dm) {
+  const auto& links = p.links;
+  const int n = static_cast<int>(links.size());
+  dm.resize(static_cast<std::size_t>(n));
+  for (Eigen::MatrixXd& d : dm) d.setZero(n, n);
+  if (p.mass_matrix == MassMatrixForm::kNakayama2015AsPrinted) {
+    const double a3 = links[1].mass * links[0].length * links[1].com_distance;
+    const double s = std::sin(q[1]);
+    dm[1] << -2 * a3 * s, -a3 * s, -a3 * s, 0.0;
+    return;
+  }
+  absolute_angles(q, w.phi);
+  for (int i = 0; i < n; ++i) {
+    com_jacobian(links, w.phi, i, -1, w.com_jacobian);
+    for (int wrt = 0; wrt < n; ++wrt) {
+      com_jacobian(links, w.phi, i, wrt, w.com_jacobian_derivative);
+      w.product.noalias() = w.com_jacobian_derivative.transpose() * w.com_jacobian;
+      dm[static_cast<std::size_t>(wrt)] += links[i].mass * (w.product + w.product.transpose());
+    }
+  }
+}
+
+// h(q, q') into `h`.
+void coriolis_into(const ArmParameters& p, const Eigen::Ref<const Eigen::VectorXd>& q,
+                   const Eigen::Ref<const Eigen::VectorXd>& qdot, ArmDynamicsWorkspace& w,
+                   Eigen::VectorXd& h) {
+  mass_matrix_derivatives_into(p, q, w, w.mass_derivatives);
+  const auto n = static_cast<int>(q.size());
+  h.setZero(n);
+  for (int i = 0; i < n; ++i) {
+    w.column.noalias() = w.mass_derivatives[static_cast<std::size_t>(i)] * qdot;
+    h += qdot[i] * w.column;           // Ṁ q'
+    h[i] -= 0.5 * qdot.dot(w.column);  // −½ ∂(q'ᵀMq')/∂q_i
+  }
+}
+
+// g(q) into `g`.
+void gravity_torque_into(const ArmParameters& p, const Eigen::Ref<const Eigen::VectorXd>& q,
+                         ArmDynamicsWorkspace& w, Eigen::VectorXd& g) {
+  const auto n = static_cast<int>(q.size());
+  g.setZero(n);
+  if (p.gravity.isZero(0.0)) return;
+  absolute_angles(q, w.phi);
+  // U = −Σ m_i gᵀ p_ci, so ∂U/∂q = −Σ m_i J_ciᵀ g.
+  for (int i = 0; i < n; ++i) {
+    com_jacobian(p.links, w.phi, i, -1, w.com_jacobian);
+    g.noalias() -= p.links[i].mass * (w.com_jacobian.transpose() * p.gravity);
+  }
 }
 
 }  // namespace
@@ -91,75 +168,29 @@ ArmModel::ArmModel(ArmParameters parameters)
 }
 
 Eigen::MatrixXd ArmModel::mass_matrix(const Eigen::Ref<const Eigen::VectorXd>& q) const {
-  const auto& links = parameters_.links;
-  const int n = joints();
-  if (parameters_.mass_matrix == MassMatrixForm::kNakayama2015AsPrinted) {
-    const double a1 = links[0].mass * links[0].com_distance * links[0].com_distance +
-                      links[0].mass * links[0].length * links[0].length + links[0].inertia;
-    const double a2 =
-        links[1].mass * links[1].com_distance * links[1].com_distance + links[1].inertia;
-    const double a3 = links[1].mass * links[0].length * links[1].com_distance;
-    const double c = std::cos(q[1]);
-    Eigen::MatrixXd m(2, 2);
-    m << a1 + a2 + 2 * a3 * c, a2 + a3 * c, a2 + a3 * c, a2;
-    return m;
-  }
-  const Eigen::VectorXd phi = absolute_angles(q);
-  Eigen::MatrixXd m = Eigen::MatrixXd::Zero(n, n);
-  for (int i = 0; i < n; ++i) {
-    const Eigen::Matrix2Xd jac = com_jacobian(links, phi, i);
-    m.noalias() += links[i].mass * jac.transpose() * jac;
-    m.topLeftCorner(i + 1, i + 1).array() += links[i].inertia;  // ω_i = q'_1 + … + q'_i
-  }
-  return m;
+  ArmDynamicsWorkspace w;
+  mass_matrix_into(parameters_, q, w, w.mass);
+  return w.mass;
 }
 
 std::vector<Eigen::MatrixXd> ArmModel::mass_matrix_derivatives(
     const Eigen::Ref<const Eigen::VectorXd>& q) const {
-  const auto& links = parameters_.links;
-  const int n = joints();
-  std::vector<Eigen::MatrixXd> dm(static_cast<std::size_t>(n), Eigen::MatrixXd::Zero(n, n));
-  if (parameters_.mass_matrix == MassMatrixForm::kNakayama2015AsPrinted) {
-    const double a3 = links[1].mass * links[0].length * links[1].com_distance;
-    const double s = std::sin(q[1]);
-    dm[1] << -2 * a3 * s, -a3 * s, -a3 * s, 0.0;
-    return dm;
-  }
-  const Eigen::VectorXd phi = absolute_angles(q);
-  for (int i = 0; i < n; ++i) {
-    const Eigen::Matrix2Xd jac = com_jacobian(links, phi, i);
-    for (int w = 0; w < n; ++w) {
-      const Eigen::Matrix2Xd djac = com_jacobian(links, phi, i, w);
-      const Eigen::MatrixXd product = djac.transpose() * jac;
-      dm[static_cast<std::size_t>(w)] += links[i].mass * (product + product.transpose());
-    }
-  }
-  return dm;
+  ArmDynamicsWorkspace w;
+  mass_matrix_derivatives_into(parameters_, q, w, w.mass_derivatives);
+  return w.mass_derivatives;
 }
 
 Eigen::VectorXd ArmModel::coriolis(const Eigen::Ref<const Eigen::VectorXd>& q,
                                    const Eigen::Ref<const Eigen::VectorXd>& qdot) const {
-  const std::vector<Eigen::MatrixXd> dm = mass_matrix_derivatives(q);
-  const int n = joints();
-  Eigen::VectorXd h = Eigen::VectorXd::Zero(n);
-  for (int i = 0; i < n; ++i) {
-    h.noalias() += qdot[i] * (dm[static_cast<std::size_t>(i)] * qdot);  // Ṁ q'
-    h[i] -= 0.5 * qdot.dot(dm[static_cast<std::size_t>(i)] * qdot);  // −½ ∂(q'ᵀMq')/∂q_i
-  }
-  return h;
+  ArmDynamicsWorkspace w;
+  coriolis_into(parameters_, q, qdot, w, w.coriolis);
+  return w.coriolis;
 }
 
 Eigen::VectorXd ArmModel::gravity_torque(const Eigen::Ref<const Eigen::VectorXd>& q) const {
-  const int n = joints();
-  Eigen::VectorXd g = Eigen::VectorXd::Zero(n);
-  if (parameters_.gravity.isZero(0.0)) return g;
-  const Eigen::VectorXd phi = absolute_angles(q);
-  // U = −Σ m_i gᵀ p_ci, so ∂U/∂q = −Σ m_i J_ciᵀ g.
-  for (int i = 0; i < n; ++i) {
-    g.noalias() -= parameters_.links[i].mass *
-                   (com_jacobian(parameters_.links, phi, i).transpose() * parameters_.gravity);
-  }
-  return g;
+  ArmDynamicsWorkspace w;
+  gravity_torque_into(parameters_, q, w, w.gravity_torque);
+  return w.gravity_torque;
 }
 
 Eigen::MatrixXd ArmModel::gravity_torque_jacobian(
@@ -167,12 +198,13 @@ Eigen::MatrixXd ArmModel::gravity_torque_jacobian(
   const int n = joints();
   Eigen::MatrixXd jac = Eigen::MatrixXd::Zero(n, n);
   if (parameters_.gravity.isZero(0.0)) return jac;
-  const Eigen::VectorXd phi = absolute_angles(q);
+  Eigen::VectorXd phi;
+  absolute_angles(q, phi);
+  Eigen::Matrix2Xd djac;
   for (int i = 0; i < n; ++i) {
     for (int w = 0; w < n; ++w) {
-      jac.col(w).noalias() -=
-          parameters_.links[i].mass *
-          (com_jacobian(parameters_.links, phi, i, w).transpose() * parameters_.gravity);
+      com_jacobian(parameters_.links, phi, i, w, djac);
+      jac.col(w).noalias() -= parameters_.links[i].mass * (djac.transpose() * parameters_.gravity);
     }
   }
   return jac;
@@ -206,11 +238,30 @@ Eigen::VectorXd ArmModel::joint_acceleration(const Eigen::Ref<const Eigen::Vecto
                                              const Eigen::Ref<const Eigen::VectorXd>& qdot,
                                              const Eigen::Ref<const Eigen::VectorXd>& theta,
                                              bool with_coriolis) const {
-  const TendonState tendons = tendon_state(q, theta);
-  Eigen::VectorXd rhs = -parameters_.damping * qdot - gravity_torque(q) -
-                        parameters_.tendon_jacobian.transpose() * tendons.tension;
-  if (with_coriolis) rhs -= coriolis(q, qdot);
-  return mass_matrix(q).ldlt().solve(rhs);  // eq. (29)
+  ArmDynamicsWorkspace w;
+  Eigen::VectorXd qddot(joints());
+  joint_acceleration(q, qdot, theta, with_coriolis, w, qddot);
+  return qddot;
+}
+
+void ArmModel::joint_acceleration(const Eigen::Ref<const Eigen::VectorXd>& q,
+                                  const Eigen::Ref<const Eigen::VectorXd>& qdot,
+                                  const Eigen::Ref<const Eigen::VectorXd>& theta,
+                                  bool with_coriolis, ArmDynamicsWorkspace& w,
+                                  Eigen::Ref<Eigen::VectorXd> qddot) const {
+  const auto& p = parameters_;
+  tendon_state(q, theta, w.tendons);
+  w.damping_torque.noalias() = p.damping * qdot;
+  w.tendon_torque.noalias() = p.tendon_jacobian.transpose() * w.tendons.tension;
+  gravity_torque_into(p, q, w, w.gravity_torque);
+  w.torque = -w.damping_torque - w.gravity_torque - w.tendon_torque;
+  if (with_coriolis) {
+    coriolis_into(p, q, qdot, w, w.coriolis);
+    w.torque -= w.coriolis;
+  }
+  mass_matrix_into(p, q, w, w.mass);
+  w.mass_factor.compute(w.mass);
+  qddot = w.mass_factor.solve(w.torque);  // eq. (29)
 }
 
 }  // namespace sdre

@@ -6,6 +6,7 @@
 // M(q) comes from the links' kinematics (not typed in); h is derived from M through the
 // Christoffel symbols, h_k = Σ_ij Γ_kij q'_i q'_j with Γ_kij = ½(∂M_kj/∂q_i + ∂M_ki/∂q_j −
 // ∂M_ij/∂q_k).
+#include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <vector>
 
@@ -48,6 +49,24 @@ struct TendonState {
   std::vector<TendonRegime> regime;
 };
 
+// Scratch storage for the allocation-free ArmModel::joint_acceleration, which CVODE calls tens
+// of thousands of times a simulated second: sized at the first call, reused after (a call for an
+// arm of another size resizes it). Its contents between calls mean nothing. Not shared between
+// threads.
+struct ArmDynamicsWorkspace {
+  Eigen::VectorXd phi;                            // absolute link angles φ
+  Eigen::Matrix2Xd com_jacobian;                  // J_ci
+  Eigen::Matrix2Xd com_jacobian_derivative;       // ∂J_ci/∂q_w
+  Eigen::MatrixXd product;                        // (∂J_ci/∂q_w)ᵀ J_ci
+  Eigen::MatrixXd mass;                           // M(q)
+  std::vector<Eigen::MatrixXd> mass_derivatives;  // ∂M/∂q_i
+  Eigen::VectorXd column;                         // (∂M/∂q_i) q'
+  Eigen::VectorXd damping_torque, tendon_torque, gravity_torque, coriolis;
+  Eigen::VectorXd torque;  // the right side of eq. (29)
+  TendonState tendons;
+  Eigen::LDLT<Eigen::MatrixXd> mass_factor;
+};
+
 class ArmModel {
  public:
   // Validates sizes and signs (throws std::invalid_argument naming the parameter): N ≥ 1 link,
@@ -81,6 +100,13 @@ class ArmModel {
                                      const Eigen::Ref<const Eigen::VectorXd>& qdot,
                                      const Eigen::Ref<const Eigen::VectorXd>& theta,
                                      bool with_coriolis = true) const;
+  // The same into `qddot` (size N), with scratch storage from `workspace`: allocates nothing once
+  // the workspace has been used with an arm of this size. The forms above are this one with a
+  // fresh workspace, so both give the same numbers.
+  void joint_acceleration(const Eigen::Ref<const Eigen::VectorXd>& q,
+                          const Eigen::Ref<const Eigen::VectorXd>& qdot,
+                          const Eigen::Ref<const Eigen::VectorXd>& theta, bool with_coriolis,
+                          ArmDynamicsWorkspace& workspace, Eigen::Ref<Eigen::VectorXd> qddot) const;
 
  private:
   ArmParameters parameters_;

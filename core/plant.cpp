@@ -25,10 +25,19 @@ NonlinearArmPlant::NonlinearArmPlant(ArmModel arm, OperatingPoint op, bool with_
 void NonlinearArmPlant::rhs(const Eigen::Ref<const Eigen::VectorXd>& x,
                             const Eigen::Ref<const Eigen::VectorXd>& u,
                             Eigen::Ref<Eigen::VectorXd> xdot) const {
+  // CVODE calls this tens of thousands of times a simulated second: scratch storage, so that it
+  // allocates nothing. One per thread, because the tuning study's threads share the plant.
+  struct Scratch {
+    ArmDynamicsWorkspace arm;
+    Eigen::VectorXd q, theta;
+  };
+  thread_local Scratch scratch;
   const int n = arm_.joints();
+  scratch.q = op_.q + x.head(n);
+  scratch.theta = op_.theta + u;
   xdot.head(n) = x.tail(n);
-  xdot.tail(n) =
-      arm_.joint_acceleration(op_.q + x.head(n), x.tail(n), op_.theta + u, with_coriolis_);
+  arm_.joint_acceleration(scratch.q, x.tail(n), scratch.theta, with_coriolis_, scratch.arm,
+                          xdot.tail(n));
 }
 
 int NonlinearArmPlant::switching_count() const {
@@ -68,6 +77,11 @@ void BilinearPlant::rhs(const Eigen::Ref<const Eigen::VectorXd>& x,
 void BilinearPlant::jacobian(const Eigen::Ref<const Eigen::VectorXd>&,
                              const Eigen::Ref<const Eigen::VectorXd>& u,
                              Eigen::Ref<Eigen::MatrixXd> j) const {
+  state_jacobian(u, j);
+}
+
+void BilinearPlant::state_jacobian(const Eigen::Ref<const Eigen::VectorXd>& u,
+                                   Eigen::Ref<Eigen::MatrixXd> j) const {
   j = model_.a();
   if (linear_) return;
   const auto& f = model_.f();
@@ -82,7 +96,7 @@ namespace sdre {
 void BilinearPlant::hold_dynamics(const Eigen::Ref<const Eigen::VectorXd>& u,
                                   Eigen::Ref<Eigen::MatrixXd> m,
                                   Eigen::Ref<Eigen::VectorXd> c) const {
-  jacobian(Eigen::VectorXd::Zero(model_.state_size()), u, m);  // ∂f/∂x does not depend on x
+  state_jacobian(u, m);
   c.noalias() = model_.e() * u;
 }
 

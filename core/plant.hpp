@@ -86,6 +86,9 @@ class BilinearPlant final : public Plant {
                      Eigen::Ref<Eigen::VectorXd> c) const override;
 
  private:
+  // ∂f/∂x, which does not depend on x.
+  void state_jacobian(const Eigen::Ref<const Eigen::VectorXd>& u,
+                      Eigen::Ref<Eigen::MatrixXd> j) const;
   BilinearModel model_;
   bool linear_;
 };

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <vector>
 
+#include "tests/support/allocation_counter.hpp"
 #include "tests/support/test_arms.hpp"
 
 using sdre::ArmModel;
@@ -157,6 +158,49 @@ TEST_CASE("arm: joint acceleration is eq. (29), with and without h", "[arm]") {
       arm.mass_matrix(q) * qdd_no_h + p.damping * qdot + arm.gravity_torque(q);
   CHECK((lhs_no_h - torque).norm() < 1e-10 * (1 + torque.norm()));
   CHECK((qdd - qdd_no_h).norm() > 1e-3);
+}
+
+TEST_CASE(
+    "arm: joint acceleration into a workspace: the same numbers, and no allocation after "
+    "its first call",
+    "[arm]") {
+  const ArmModel vertical(sdre::test::three_link_vertical_arm());       // N = 3, gravity
+  const ArmModel printed(sdre::test::paper_arm_file(true).parameters);  // N = 2, M = 6, as printed
+  const Eigen::Vector3d q3(-1.2, 0.3, 0.1), qdot3(0.5, -1.0, 2.0);
+  const Eigen::Vector4d theta4(0.9, 0.7, 0.6, 0.8);
+  const Eigen::Vector2d q2(-0.8, 1.4), qdot2(0.3, -2.0);
+  const Eigen::VectorXd theta6 = Eigen::VectorXd::LinSpaced(6, 0.4, 0.6);
+  sdre::ArmDynamicsWorkspace workspace;
+  Eigen::VectorXd qddot3(3), qddot2(2);
+  // One workspace for both arms, in turn: its sizes change, its numbers must not carry over.
+  for (int round = 0; round < 2; ++round) {
+    for (const bool coriolis : {true, false}) {
+      vertical.joint_acceleration(q3, qdot3, theta4, coriolis, workspace, qddot3);
+      CHECK(qddot3 == vertical.joint_acceleration(q3, qdot3, theta4, coriolis));
+      printed.joint_acceleration(q2, qdot2, theta6, coriolis, workspace, qddot2);
+      CHECK(qddot2 == printed.joint_acceleration(q2, qdot2, theta6, coriolis));
+    }
+  }
+  for (const ArmModel* arm : {&vertical, &printed}) {
+    const int n = arm->joints();
+    const Eigen::VectorXd q = n == 3 ? Eigen::VectorXd(q3) : Eigen::VectorXd(q2);
+    const Eigen::VectorXd qdot = n == 3 ? Eigen::VectorXd(qdot3) : Eigen::VectorXd(qdot2);
+    const Eigen::VectorXd theta = n == 3 ? Eigen::VectorXd(theta4) : theta6;
+    std::vector<Eigen::VectorXd> qs;
+    for (int k = 0; k < 10; ++k) qs.emplace_back(q * (1.0 + 0.01 * k));
+    Eigen::VectorXd qddot(n);
+    arm->joint_acceleration(q, qdot, theta, true, workspace, qddot);  // sizes the workspace
+    long allocations = 0;
+    {
+      const sdre::test::AllocationCounter counter;
+      for (int k = 0; k < 10; ++k) {
+        arm->joint_acceleration(qs[static_cast<std::size_t>(k)], qdot, theta, k % 2 == 0, workspace,
+                                qddot);
+      }
+      allocations = counter.count();
+    }
+    CHECK(allocations == 0);
+  }
 }
 
 TEST_CASE("arm: invalid parameters name what is wrong", "[arm][errors]") {

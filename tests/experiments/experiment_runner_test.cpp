@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "core/controller.hpp"
+#include "tests/support/allocation_counter.hpp"
 #include "tests/support/temp_files.hpp"
 #include "tests/support/test_arms.hpp"
 
@@ -171,4 +172,44 @@ TEST_CASE("runner: certificate columns — V̇ of the plant and xᵀΔXx of the 
     return sdre::run_controller(config, setup, config.controllers[0], options).trajectory.csv();
   }();
   CHECK_THAT(csv.substr(0, csv.find('\n')), Catch::EndsWith(",Vdot,xDx,lambda_max"));
+}
+
+TEST_CASE("runner: after the first sample the loop allocates nothing", "[runner]") {
+  // Counted from the second recorded sample to the last: every solve, integration and record in
+  // between, on each plant and integrator, with both direct Riccati backends. The one exception
+  // is SUNDIALS's: CVODE's difference-quotient Jacobian, used for the nonlinear plant, clones an
+  // empty N_Vector at every evaluation (cvLsDenseDQJac, 3 allocations). Anything allocating per
+  // rhs evaluation or per step would make tens of times more.
+  const sdre::test::TempDir dir;
+  const std::string controllers =
+      "  - {name: NK, kind: sdre, backend: newton-kleinman, Q: 0.001, R: 10}\n"
+      "  - {name: Schur, kind: sdre, backend: schur, Q: 0.001, R: 10}\n"
+      "  - {name: LQR, kind: lqr, backend: schur, Q: 0.001, R: 10}\n";
+  for (const std::string plant :
+       {"nonlinear", "bilinear", "bilinear, integrator: exact", "linear"}) {
+    const auto config =
+        sdre::load_experiment_file(dir.write("e.yaml", experiment_text(plant, "0.1", controllers)));
+    const auto setup = sdre::make_experiment_setup(config);
+    for (const auto& controller : config.controllers) {
+      INFO(plant << ", " << controller.name);
+      std::unique_ptr<sdre::test::AllocationCounter> counter;
+      long samples = 0, allocations = -1;
+      sdre::RunOptions options;
+      options.check = [&](const sdre::TrajectorySample&) {
+        if (++samples == 2) counter = std::make_unique<sdre::test::AllocationCounter>();
+        if (samples == 101) allocations = counter->count();
+        return std::string();
+      };
+      const auto run = sdre::run_controller(config, setup, controller, options);
+      counter.reset();
+      REQUIRE(run.status == sdre::RunStatus::kComplete);
+      REQUIRE(samples == 101);
+      if (plant == "nonlinear") {
+        CHECK(allocations <= 3 * run.integrator.jacobian_evaluations);
+        CHECK(run.integrator.steps > 10 * run.integrator.jacobian_evaluations);
+      } else {
+        CHECK(allocations == 0);
+      }
+    }
+  }
 }
