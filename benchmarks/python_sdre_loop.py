@@ -1,10 +1,12 @@
 #!/usr/bin/python3
 """The baseline of the loop benchmark: the paper's SDRE loop on the bilinear plant written the way
-a researcher would in Python — SciPy's solve_continuous_are at every sample and SciPy's solve_ivp
-(RK45, rtol 1e-8, atol 1e-10: the tolerances of `sdre run`'s default plant) over each
-zero-order-hold interval.
+a researcher would in Python — SciPy's solve_continuous_are at every sample, and over each
+zero-order-hold interval either SciPy's solve_ivp (RK45, rtol 1e-8, atol 1e-10: the tolerances of
+`sdre run`'s default plant; the default) or, with --integrator exact, the exact step of
+`plant: {integrator: exact}`: with u held the plant is x' = M x + c, M = A + [F_1 u ... F_n u],
+c = E u, and [x(T); 1] = expm([[M, c], [0, 0]] T) [x(0); 1] (scipy.linalg.expm).
 
-usage: python_sdre_loop.py MODEL.json [--duration 1.0] [--sample-time 0.001]
+usage: python_sdre_loop.py MODEL.json [--duration 1.0] [--sample-time 0.001] [--integrator rk45|exact]
 Prints {"seconds": total, "per_sample_us": {"solve": .., "integrate": ..}, "final_dq2": ..}.
 """
 import argparse
@@ -13,7 +15,7 @@ import time
 
 import numpy as np
 from scipy.integrate import solve_ivp
-from scipy.linalg import solve_continuous_are
+from scipy.linalg import expm, solve_continuous_are
 
 
 def main():
@@ -21,6 +23,7 @@ def main():
     p.add_argument("model")
     p.add_argument("--duration", type=float, default=1.0)
     p.add_argument("--sample-time", type=float, default=1e-3)
+    p.add_argument("--integrator", choices=["rk45", "exact"], default="rk45")
     a = p.parse_args()
     with open(a.model) as f:
         m = json.load(f)
@@ -43,9 +46,15 @@ def main():
         if step == steps:
             break
         t0 = time.perf_counter()
-        sol = solve_ivp(lambda t, z: A @ z + B(z) @ u, (0.0, a.sample_time), x, method="RK45",
-                        rtol=1e-8, atol=1e-10)
-        x = sol.y[:, -1]
+        if a.integrator == "exact":
+            G = np.zeros((n + 1, n + 1))
+            G[:n, :n] = A + np.column_stack([fi @ u for fi in F])
+            G[:n, n] = E @ u
+            x = (expm(G * a.sample_time) @ np.append(x, 1.0))[:n]
+        else:
+            sol = solve_ivp(lambda t, z: A @ z + B(z) @ u, (0.0, a.sample_time), x, method="RK45",
+                            rtol=1e-8, atol=1e-10)
+            x = sol.y[:, -1]
         integrate_s += time.perf_counter() - t0
     total = time.perf_counter() - start
     samples = steps + 1
