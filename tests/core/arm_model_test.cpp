@@ -186,8 +186,8 @@ TEST_CASE(
     const Eigen::VectorXd q = n == 3 ? Eigen::VectorXd(q3) : Eigen::VectorXd(q2);
     const Eigen::VectorXd qdot = n == 3 ? Eigen::VectorXd(qdot3) : Eigen::VectorXd(qdot2);
     const Eigen::VectorXd theta = n == 3 ? Eigen::VectorXd(theta4) : theta6;
-    std::vector<Eigen::VectorXd> qs;
-    for (int k = 0; k < 10; ++k) qs.emplace_back(q * (1.0 + 0.01 * k));
+    std::vector<Eigen::VectorXd> qs(10);
+    for (int k = 0; k < 10; ++k) qs[static_cast<std::size_t>(k)] = q * (1.0 + 0.01 * k);
     Eigen::VectorXd qddot(n);
     arm->joint_acceleration(q, qdot, theta, true, workspace, qddot);  // sizes the workspace
     long allocations = 0;
