@@ -170,27 +170,27 @@ ArmModel::ArmModel(ArmParameters parameters)
 Eigen::MatrixXd ArmModel::mass_matrix(const Eigen::Ref<const Eigen::VectorXd>& q) const {
   ArmDynamicsWorkspace w;
   mass_matrix_into(parameters_, q, w, w.mass);
-  return w.mass;
+  return std::move(w.mass);
 }
 
 std::vector<Eigen::MatrixXd> ArmModel::mass_matrix_derivatives(
     const Eigen::Ref<const Eigen::VectorXd>& q) const {
   ArmDynamicsWorkspace w;
   mass_matrix_derivatives_into(parameters_, q, w, w.mass_derivatives);
-  return w.mass_derivatives;
+  return std::move(w.mass_derivatives);
 }
 
 Eigen::VectorXd ArmModel::coriolis(const Eigen::Ref<const Eigen::VectorXd>& q,
                                    const Eigen::Ref<const Eigen::VectorXd>& qdot) const {
   ArmDynamicsWorkspace w;
   coriolis_into(parameters_, q, qdot, w, w.coriolis);
-  return w.coriolis;
+  return std::move(w.coriolis);
 }
 
 Eigen::VectorXd ArmModel::gravity_torque(const Eigen::Ref<const Eigen::VectorXd>& q) const {
   ArmDynamicsWorkspace w;
   gravity_torque_into(parameters_, q, w, w.gravity_torque);
-  return w.gravity_torque;
+  return std::move(w.gravity_torque);
 }
 
 Eigen::MatrixXd ArmModel::gravity_torque_jacobian(
@@ -250,6 +250,14 @@ void ArmModel::joint_acceleration(const Eigen::Ref<const Eigen::VectorXd>& q,
                                   bool with_coriolis, ArmDynamicsWorkspace& w,
                                   Eigen::Ref<Eigen::VectorXd> qddot) const {
   const auto& p = parameters_;
+  const Eigen::Index n = joints();
+  if (q.size() != n || qdot.size() != n || theta.size() != tendons() || qddot.size() != n) {
+    throw std::invalid_argument(
+        "ArmModel::joint_acceleration: q, q' and q'' need " + std::to_string(n) +
+        " entries and theta " + std::to_string(tendons()) + ", got " + std::to_string(q.size()) +
+        ", " + std::to_string(qdot.size()) + ", " + std::to_string(qddot.size()) + " and " +
+        std::to_string(theta.size()));
+  }
   tendon_state(q, theta, w.tendons);
   w.damping_torque.noalias() = p.damping * qdot;
   w.tendon_torque.noalias() = p.tendon_jacobian.transpose() * w.tendons.tension;

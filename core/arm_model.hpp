@@ -50,9 +50,9 @@ struct TendonState {
 };
 
 // Scratch storage for the allocation-free ArmModel::joint_acceleration, which CVODE calls tens
-// of thousands of times a simulated second: sized at the first call, reused after (a call for an
-// arm of another size resizes it). Its contents between calls mean nothing. Not shared between
-// threads.
+// of thousands of times a simulated second: each member is sized when first used, and reused
+// after (a call for an arm of other sizes resizes it). Its contents between calls mean nothing.
+// Not shared between threads.
 struct ArmDynamicsWorkspace {
   Eigen::VectorXd phi;                            // absolute link angles φ
   Eigen::Matrix2Xd com_jacobian;                  // J_ci
@@ -100,9 +100,10 @@ class ArmModel {
                                      const Eigen::Ref<const Eigen::VectorXd>& qdot,
                                      const Eigen::Ref<const Eigen::VectorXd>& theta,
                                      bool with_coriolis = true) const;
-  // The same into `qddot` (size N), with scratch storage from `workspace`: allocates nothing once
-  // the workspace has been used with an arm of this size. The forms above are this one with a
-  // fresh workspace, so both give the same numbers.
+  // The same into `qddot` (size N), with scratch storage from `workspace`. Allocates nothing once
+  // the workspace has been used by this arm with with_coriolis = true (the terms of `false` are a
+  // subset). The form above is this one with a fresh workspace: both give the same numbers.
+  // Throws std::invalid_argument for vectors of the wrong sizes.
   void joint_acceleration(const Eigen::Ref<const Eigen::VectorXd>& q,
                           const Eigen::Ref<const Eigen::VectorXd>& qdot,
                           const Eigen::Ref<const Eigen::VectorXd>& theta, bool with_coriolis,

@@ -1,9 +1,32 @@
 #include "core/plant.hpp"
 
 #include <stdexcept>
+#include <typeinfo>
 #include <utility>
 
 namespace sdre {
+
+namespace {
+
+// NonlinearArmPlant's scratch: the arm's, and q = q_o + Δq and θ = θ_o + u.
+class NonlinearArmWorkspace final : public PlantWorkspace {
+ public:
+  ArmDynamicsWorkspace arm;
+  Eigen::VectorXd q, theta;
+};
+
+}  // namespace
+
+std::unique_ptr<PlantWorkspace> Plant::make_workspace() const {
+  return std::make_unique<PlantWorkspace>();
+}
+
+void Plant::rhs(const Eigen::Ref<const Eigen::VectorXd>& x,
+                const Eigen::Ref<const Eigen::VectorXd>& u,
+                Eigen::Ref<Eigen::VectorXd> xdot) const {
+  const std::unique_ptr<PlantWorkspace> workspace = make_workspace();
+  rhs(x, u, xdot, *workspace);
+}
 
 void Plant::jacobian(const Eigen::Ref<const Eigen::VectorXd>&,
                      const Eigen::Ref<const Eigen::VectorXd>&, Eigen::Ref<Eigen::MatrixXd>) const {
@@ -22,22 +45,32 @@ void Plant::switching(const Eigen::Ref<const Eigen::VectorXd>&,
 NonlinearArmPlant::NonlinearArmPlant(ArmModel arm, OperatingPoint op, bool with_coriolis)
     : arm_(std::move(arm)), op_(std::move(op)), with_coriolis_(with_coriolis) {}
 
+std::unique_ptr<PlantWorkspace> NonlinearArmPlant::make_workspace() const {
+  auto workspace = std::make_unique<NonlinearArmWorkspace>();
+  workspace->q = op_.q;
+  workspace->theta = op_.theta;
+  Eigen::VectorXd qddot(arm_.joints());
+  // Every term on (h too, whatever with_coriolis_ is), so that every scratch vector has its size.
+  arm_.joint_acceleration(workspace->q, Eigen::VectorXd::Zero(arm_.joints()), workspace->theta,
+                          true, workspace->arm, qddot);
+  return workspace;
+}
+
 void NonlinearArmPlant::rhs(const Eigen::Ref<const Eigen::VectorXd>& x,
                             const Eigen::Ref<const Eigen::VectorXd>& u,
-                            Eigen::Ref<Eigen::VectorXd> xdot) const {
-  // CVODE calls this tens of thousands of times a simulated second: scratch storage, so that it
-  // allocates nothing. One per thread, because the tuning study's threads share the plant.
-  struct Scratch {
-    ArmDynamicsWorkspace arm;
-    Eigen::VectorXd q, theta;
-  };
-  thread_local Scratch scratch;
+                            Eigen::Ref<Eigen::VectorXd> xdot, PlantWorkspace& workspace) const {
+  // A type test and a static_cast rather than a dynamic_cast (a call into the C++ runtime) on a
+  // path CVODE takes tens of thousands of times a second.
+  if (typeid(workspace) != typeid(NonlinearArmWorkspace)) {
+    throw std::invalid_argument("NonlinearArmPlant::rhs: the workspace was made by another plant");
+  }
+  // NOLINTNEXTLINE(cppcoreguidelines-pro-type-static-cast-downcast): its type was tested above
+  auto& w = static_cast<NonlinearArmWorkspace&>(workspace);
   const int n = arm_.joints();
-  scratch.q = op_.q + x.head(n);
-  scratch.theta = op_.theta + u;
+  w.q = op_.q + x.head(n);
+  w.theta = op_.theta + u;
   xdot.head(n) = x.tail(n);
-  arm_.joint_acceleration(scratch.q, x.tail(n), scratch.theta, with_coriolis_, scratch.arm,
-                          xdot.tail(n));
+  arm_.joint_acceleration(w.q, x.tail(n), w.theta, with_coriolis_, w.arm, xdot.tail(n));
 }
 
 int NonlinearArmPlant::switching_count() const {
@@ -63,7 +96,7 @@ BilinearPlant::BilinearPlant(BilinearModel model, bool linear)
 
 void BilinearPlant::rhs(const Eigen::Ref<const Eigen::VectorXd>& x,
                         const Eigen::Ref<const Eigen::VectorXd>& u,
-                        Eigen::Ref<Eigen::VectorXd> xdot) const {
+                        Eigen::Ref<Eigen::VectorXd> xdot, PlantWorkspace&) const {
   xdot.noalias() = model_.a() * x;
   xdot.noalias() += model_.e() * u;
   if (linear_) return;

@@ -7,6 +7,7 @@
 //   bilinear  — the model of eq. (37);
 //   linear    — A x + E u (eq. 37 without F).
 #include <Eigen/Core>
+#include <memory>
 #include <string>
 
 #include "core/arm_model.hpp"
@@ -15,22 +16,40 @@
 
 namespace sdre {
 
+// Scratch storage for a plant's rhs (the model/workspace split of DESIGN.md): the plant is
+// constant and may be shared between threads, a workspace belongs to one user at a time. Made by
+// Plant::make_workspace(); what it holds between calls means nothing.
+class PlantWorkspace {
+ public:
+  virtual ~PlantWorkspace() = default;
+};
+
 class Plant {
  public:
   virtual ~Plant() = default;
   virtual std::string name() const = 0;
   virtual int state_size() const = 0;
   virtual int input_size() const = 0;
+  // Scratch for rhs(), sized for this plant: rhs() with it allocates nothing. The default, for
+  // plants that need none, holds nothing.
+  virtual std::unique_ptr<PlantWorkspace> make_workspace() const;
+  // x' = f(x, u), with the scratch of `workspace`, made by this plant's make_workspace() (a plant
+  // that uses its scratch throws std::invalid_argument for a workspace of another kind).
   virtual void rhs(const Eigen::Ref<const Eigen::VectorXd>& x,
-                   const Eigen::Ref<const Eigen::VectorXd>& u,
-                   Eigen::Ref<Eigen::VectorXd> xdot) const = 0;
+                   const Eigen::Ref<const Eigen::VectorXd>& u, Eigen::Ref<Eigen::VectorXd> xdot,
+                   PlantWorkspace& workspace) const = 0;
+  // The same with a workspace made for this call: for calls off the sample loop.
+  void rhs(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& u,
+           Eigen::Ref<Eigen::VectorXd> xdot) const;
   // ∂f/∂x, where the plant has it in closed form (else integrators difference the rhs).
   virtual bool has_jacobian() const { return false; }
   virtual void jacobian(const Eigen::Ref<const Eigen::VectorXd>& x,
                         const Eigen::Ref<const Eigen::VectorXd>& u,
                         Eigen::Ref<Eigen::MatrixXd> j) const;
   // Plants that are affine in x while the input is held, x' = M(u) x + c(u), can be stepped
-  // exactly over a sample (solvers/hold_propagator.hpp).
+  // exactly over a sample (solvers/hold_propagator.hpp). The runner then integrates them from M
+  // and c alone, with CVODE too, formed once a sample: rhs(x, u) must be M(u) x + c(u) and
+  // jacobian(x, u) must be M(u).
   virtual bool affine_under_hold() const { return false; }
   virtual void hold_dynamics(const Eigen::Ref<const Eigen::VectorXd>& u,
                              Eigen::Ref<Eigen::MatrixXd> m, Eigen::Ref<Eigen::VectorXd> c) const;
@@ -47,8 +66,11 @@ class NonlinearArmPlant final : public Plant {
   std::string name() const override { return "nonlinear"; }
   int state_size() const override { return 2 * arm_.joints(); }
   int input_size() const override { return arm_.tendons(); }
+  // An ArmDynamicsWorkspace, sized by one evaluation at the operating point.
+  std::unique_ptr<PlantWorkspace> make_workspace() const override;
+  using Plant::rhs;
   void rhs(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& u,
-           Eigen::Ref<Eigen::VectorXd> xdot) const override;
+           Eigen::Ref<Eigen::VectorXd> xdot, PlantWorkspace& workspace) const override;
   // g_{i,k} = l_i − kink_k for every tendon i and every kink of the NST curve.
   int switching_count() const override;
   void switching(const Eigen::Ref<const Eigen::VectorXd>& x,
@@ -72,8 +94,9 @@ class BilinearPlant final : public Plant {
   std::string name() const override { return linear_ ? "linear" : "bilinear"; }
   int state_size() const override { return model_.state_size(); }
   int input_size() const override { return model_.input_size(); }
+  using Plant::rhs;
   void rhs(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& u,
-           Eigen::Ref<Eigen::VectorXd> xdot) const override;
+           Eigen::Ref<Eigen::VectorXd> xdot, PlantWorkspace& workspace) const override;
   bool has_jacobian() const override { return true; }
   // ∂/∂x of A x + B(x) u: A + [F_1 u, …, F_n u].
   void jacobian(const Eigen::Ref<const Eigen::VectorXd>& x,

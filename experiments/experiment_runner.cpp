@@ -90,9 +90,10 @@ ControllerRun run_controller(const ExperimentConfig& config, const ExperimentSet
   // affine in x under the hold (bilinear, linear) is x' = M x + c on each interval: M and c are
   // formed once an interval (hold_dynamics), for the exact step or as CVODE's rhs and Jacobian.
   Eigen::VectorXd u_held = Eigen::VectorXd::Zero(m);
+  const std::unique_ptr<PlantWorkspace> plant_workspace = plant.make_workspace();
   const bool affine = plant.affine_under_hold();
-  Eigen::MatrixXd hold_matrix(n, n);
-  Eigen::VectorXd hold_offset(n);
+  Eigen::MatrixXd hold_matrix = Eigen::MatrixXd::Zero(n, n);
+  Eigen::VectorXd hold_offset = Eigen::VectorXd::Zero(n);
   OdeFunctions functions;
   OdeIntegratorSettings integrator_settings = config.plant.integrator;
   if (affine) {
@@ -106,7 +107,7 @@ ControllerRun run_controller(const ExperimentConfig& config, const ExperimentSet
     integrator_settings.analytic_jacobian = true;
   } else {
     functions.rhs = [&](double, const OdeFunctions::ConstVector& x, OdeFunctions::Vector xdot) {
-      plant.rhs(x, u_held, xdot);
+      plant.rhs(x, u_held, xdot, *plant_workspace);
     };
     if (plant.has_jacobian()) {
       functions.jacobian = [&](double, const OdeFunctions::ConstVector& x, OdeFunctions::Matrix j) {
@@ -138,7 +139,8 @@ ControllerRun run_controller(const ExperimentConfig& config, const ExperimentSet
     run.trajectory.has_certificate = true;
   }
   Eigen::VectorXd xdot_plant(n);
-  // Reused from sample to sample: the loop allocates nothing once their sizes are set.
+  // Reused from sample to sample: after its first sample the loop allocates nothing (but in
+  // CVODE's difference-quotient Jacobian, and in the certificate's evaluators when it is on).
   TrajectorySample sample;
   TendonState tendons;
   Eigen::VectorXd q(nj), theta(m);
@@ -173,7 +175,7 @@ ControllerRun run_controller(const ExperimentConfig& config, const ExperimentSet
     sample.iterations = control.iterations;
     sample.fallback = control.fallback;
     if (certificate) {
-      plant.rhs(x, control.u, xdot_plant);
+      plant.rhs(x, control.u, xdot_plant, *plant_workspace);
       if (controller_config.kind == ControllerKind::kLqr) {
         const CertificatePoint point =
             fixed_gain_certificate(setup.model, controller->X(), controller->K(), x);

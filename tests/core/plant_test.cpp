@@ -1,7 +1,10 @@
 #include "core/plant.hpp"
 
 #include <catch2/catch.hpp>
+#include <random>
+#include <stdexcept>
 
+#include "tests/support/allocation_counter.hpp"
 #include "tests/support/test_arms.hpp"
 
 namespace {
@@ -59,6 +62,57 @@ TEST_CASE("plants: bilinear rhs is eq. (37) and its Jacobian is exact", "[plant]
       fd.col(i) = (plus - minus) / (2 * h);
     }
     CHECK((j - fd).norm() < 1e-6 * j.norm());
+  }
+}
+
+TEST_CASE("plants: under a held input the affine plants are M x + c, and M is their Jacobian",
+          "[plant]") {
+  // The runner integrates these plants from hold_dynamics alone (plant.hpp), also with CVODE.
+  const PaperPlants p = paper();
+  const sdre::BilinearPlant bilinear(p.model);
+  const sdre::BilinearPlant linear(p.model, true);
+  std::mt19937 generator(7);
+  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+  Eigen::MatrixXd m(4, 4), j(4, 4);
+  Eigen::VectorXd c(4), xdot(4);
+  for (const sdre::BilinearPlant* plant : {&bilinear, &linear}) {
+    REQUIRE(plant->affine_under_hold());
+    for (int trial = 0; trial < 20; ++trial) {
+      const Eigen::Vector4d x =
+          Eigen::Vector4d::NullaryExpr([&] { return 2.0 * uniform(generator); });
+      const Eigen::VectorXd u =
+          Eigen::VectorXd::NullaryExpr(6, [&] { return 0.05 * uniform(generator); });
+      plant->hold_dynamics(u, m, c);
+      plant->rhs(x, u, xdot);
+      CHECK((m * x + c - xdot).norm() <= 1e-13 * (m.norm() * x.norm() + c.norm()));
+      plant->jacobian(x, u, j);
+      CHECK(m == j);
+    }
+  }
+}
+
+TEST_CASE("plants: the nonlinear rhs with its workspace allocates nothing, from the first call",
+          "[plant]") {
+  const PaperPlants p = paper();
+  const Eigen::Vector4d x(0.1, -1.2, 0.5, -3.0);
+  Eigen::VectorXd u(6);
+  u << 0.01, -0.02, 0.03, 0.0, -0.01, 0.02;
+  Eigen::VectorXd xdot(4), reference(4);
+  for (const bool coriolis : {true, false}) {
+    const sdre::NonlinearArmPlant plant(p.arm, p.op, coriolis);
+    const auto workspace = plant.make_workspace();
+    long allocations = 0;
+    {
+      const sdre::test::AllocationCounter counter;
+      plant.rhs(x, u, xdot, *workspace);
+      allocations = counter.count();
+    }
+    CHECK(allocations == 0);
+    plant.rhs(x, u, reference);  // a workspace of its own
+    CHECK(xdot == reference);
+    const sdre::BilinearPlant bilinear(p.model);
+    const auto other = bilinear.make_workspace();
+    CHECK_THROWS_AS(plant.rhs(x, u, xdot, *other), std::invalid_argument);
   }
 }
 

@@ -33,9 +33,12 @@ class PoisonedPlant final : public sdre::Plant {
   std::string name() const override { return "poisoned"; }
   int state_size() const override { return inner_->state_size(); }
   int input_size() const override { return inner_->input_size(); }
+  std::unique_ptr<sdre::PlantWorkspace> make_workspace() const override {
+    return inner_->make_workspace();
+  }
   void rhs(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& u,
-           Eigen::Ref<Eigen::VectorXd> xdot) const override {
-    inner_->rhs(x, u, xdot);
+           Eigen::Ref<Eigen::VectorXd> xdot, sdre::PlantWorkspace& workspace) const override {
+    inner_->rhs(x, u, xdot, workspace);
     if (x[1] > -0.5) xdot.setConstant(std::numeric_limits<double>::quiet_NaN());
   }
 
@@ -174,7 +177,8 @@ TEST_CASE("runner: certificate columns — V̇ of the plant and xᵀΔXx of the 
   CHECK_THAT(csv.substr(0, csv.find('\n')), Catch::EndsWith(",Vdot,xDx,lambda_max"));
 }
 
-TEST_CASE("runner: after the first sample the loop allocates nothing", "[runner]") {
+TEST_CASE("runner: after the first sample the loop allocates nothing (no certificate)",
+          "[runner]") {
   // Counted from the second recorded sample to the last: every solve, integration and record in
   // between, on each plant and integrator, with both direct Riccati backends. The one exception
   // is SUNDIALS's: CVODE's difference-quotient Jacobian, used for the nonlinear plant, clones an
