@@ -7,8 +7,10 @@ the same tolerances, and the exact zero-order-hold step (`plant: {integrator: ex
 same step through scipy.linalg.expm. The exact hold against RK45 is reported too
 ("exact_hold_vs_python_rk45"): the comparison of earlier sessions. All are timed in this one
 script, alternating, so they see the same machine load. Prints the medians, the ratios and sdre's
-per-sample cost split; also the sample loops alone (each program's own loop timer), the final
-dq_2 of both exact-hold loops (the same discretisation: they agree to roundoff), and
+per-sample cost split; also the sample loops alone (each program's own loop timer), the largest
+joint-angle gaps between the loops over the whole run (sdre's exact hold against Python's: the
+same discretisation, they agree to roundoff; and each adaptive loop against its program's exact
+hold, which is the sampled-data loop's exact solution: what the tolerances buy), and
 `sdre --version` (the process start, and in the static program also its first C++ exception:
 CLI11 throws to report the version; benchmarks/README.md, seventh session). With --baseline
 OTHER_BUILD_DIR, that build's `sdre` is timed in the same alternation too and reported under
@@ -51,17 +53,17 @@ with tempfile.TemporaryDirectory() as work:
         return time.perf_counter() - start, out
 
     def sdre_run(name, program=sdre):
-        seconds, _ = timed([program, "run", str(work / f"{name}.yaml"), "--out", str(work / name),
+        out = work / f"{name}-{'baseline' if program == baseline else 'sdre'}"
+        seconds, _ = timed([program, "run", str(work / f"{name}.yaml"), "--out", str(out),
                             "--force", "--no-report", "--quiet"])
-        timing = json.loads((work / name / "summary.json").read_text())["controllers"][0]["timing"]
+        timing = json.loads((out / "summary.json").read_text())["controllers"][0]["timing"]
         return seconds, timing["total_s"], timing["per_sample_us"]
 
     runs = {"sdre": [], "exact": []}
     baseline_runs = {"sdre": [], "exact": []}
-    # Python's end to end and its loop alone, per integrator; its last final dq_2.
+    # Python's end to end and its loop alone, per integrator.
     py = {"rk45": [], "exact": []}
     py_loop = {"rk45": [], "exact": []}
-    py_final_dq2 = {}
     for _ in range(a.repeats):
         for name in runs:
             runs[name].append(sdre_run(name))
@@ -72,7 +74,6 @@ with tempfile.TemporaryDirectory() as work:
                                   str(work / "model.json"), "--integrator", integrator])
             py[integrator].append(seconds)
             py_loop[integrator].append(json.loads(out)["seconds"])
-            py_final_dq2[integrator] = json.loads(out)["final_dq2"]
 
     def report(name, python, runs=runs):
         end_to_end = statistics.median(r[0] for r in runs[name])
@@ -86,16 +87,36 @@ with tempfile.TemporaryDirectory() as work:
                 "loop_speedup_of_medians": statistics.median(py_loop[python]) / loop,
                 "per_sample_us_last_run": runs[name][-1][2]}
 
-    def final_dq2(name):
-        with open(work / name / "SDRE" / "trajectory.csv") as f:
+    def joint_angles(path):
+        """Columns dq_1..dq_N of a CSV with a header line, as rows of floats."""
+        with open(path) as f:
             header, *rows = f.read().split()
-        return float(rows[-1].split(",")[header.split(",").index("dq_2")])
+        columns = [i for i, name in enumerate(header.split(",")) if name.startswith("dq_")]
+        return [[float(row.split(",")[i]) for i in columns] for row in rows]
+
+    def largest_gap(a, b):
+        return max(abs(p - q) for row_a, row_b in zip(a, b) for p, q in zip(row_a, row_b))
+
+    # The trajectories compared: sdre's last runs, and an untimed Python run of each loop.
+    python_dq = {}
+    for integrator in py:
+        path = work / f"python-{integrator}.csv"
+        subprocess.run(["/usr/bin/python3", str(root / "benchmarks/python_sdre_loop.py"),
+                        str(work / "model.json"), "--integrator", integrator, "--trajectory",
+                        str(path)], check=True, capture_output=True)
+        python_dq[integrator] = joint_angles(path)
+    sdre_dq = {name: joint_angles(work / f"{name}-sdre" / "SDRE" / "trajectory.csv")
+               for name in runs}
 
     result = {
         "repeats": a.repeats,
         "python_scipy_seconds_median": {k: statistics.median(v) for k, v in py.items()},
         "python_loop_seconds_median": {k: statistics.median(v) for k, v in py_loop.items()},
-        "final_dq2_exact_hold": {"sdre": final_dq2("exact"), "python": py_final_dq2["exact"]},
+        "largest_joint_gap_rad": {
+            "sdre_exact_hold_vs_python_exact": largest_gap(sdre_dq["exact"], python_dq["exact"]),
+            "sdre_cvode_vs_sdre_exact_hold": largest_gap(sdre_dq["sdre"], sdre_dq["exact"]),
+            "python_rk45_vs_python_exact": largest_gap(python_dq["rk45"], python_dq["exact"]),
+        },
         "sdre_version_seconds_median": statistics.median(
             timed([sdre, "--version"])[0] for _ in range(a.repeats)),
         "cvode": report("sdre", "rk45"),

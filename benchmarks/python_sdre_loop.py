@@ -7,7 +7,9 @@ zero-order-hold interval either SciPy's solve_ivp (RK45, rtol 1e-8, atol 1e-10: 
 c = E u, and [x(T); 1] = expm([[M, c], [0, 0]] T) [x(0); 1] (scipy.linalg.expm).
 
 usage: python_sdre_loop.py MODEL.json [--duration 1.0] [--sample-time 0.001] [--integrator rk45|exact]
-Prints {"seconds": total, "per_sample_us": {"solve": .., "integrate": ..}, "final_dq2": ..}.
+                           [--trajectory CSV]
+Prints {"seconds": total, "per_sample_us": {"solve": .., "integrate": ..}, "final_dq2": ..}; with
+--trajectory, also writes dq_1..dq_N at every sample to CSV (a run to compare, not to time).
 """
 import argparse
 import json
@@ -24,6 +26,7 @@ def main():
     p.add_argument("--duration", type=float, default=1.0)
     p.add_argument("--sample-time", type=float, default=1e-3)
     p.add_argument("--integrator", choices=["rk45", "exact"], default="rk45")
+    p.add_argument("--trajectory", help="write dq at every sample to this CSV file")
     a = p.parse_args()
     with open(a.model) as f:
         m = json.load(f)
@@ -37,7 +40,11 @@ def main():
     steps = int(round(a.duration / a.sample_time))
     solve_s = integrate_s = 0.0
     start = time.perf_counter()
+    joints = n // 2
+    dq = []
     for step in range(steps + 1):
+        if a.trajectory:
+            dq.append(x[:joints].copy())
         t0 = time.perf_counter()
         Bx = B(x)
         X = solve_continuous_are(A, Bx, Q, R)
@@ -57,6 +64,9 @@ def main():
             x = sol.y[:, -1]
         integrate_s += time.perf_counter() - t0
     total = time.perf_counter() - start
+    if a.trajectory:
+        np.savetxt(a.trajectory, np.array(dq), delimiter=",", fmt="%.17g",
+                   header=",".join(f"dq_{i + 1}" for i in range(joints)), comments="")
     samples = steps + 1
     print(json.dumps({"seconds": total, "per_sample_us": {"solve": 1e6 * solve_s / samples,
                       "integrate": 1e6 * integrate_s / samples}, "final_dq2": float(x[1])}))
