@@ -15,6 +15,17 @@ class NonlinearArmWorkspace final : public PlantWorkspace {
   Eigen::VectorXd q, theta;
 };
 
+// BilinearPlant's scratch: M(u) and c(u) of the last input it was called with. Under a
+// zero-order hold every evaluation of an interval has the same u, so x' = M x + c costs one
+// product, not the 2 + n of A x + E u + Σ x_i F_i u.
+class BilinearWorkspace final : public PlantWorkspace {
+ public:
+  bool valid = false;  // u, m and c are set
+  Eigen::VectorXd u;
+  Eigen::MatrixXd m;
+  Eigen::VectorXd c;
+};
+
 }  // namespace
 
 std::unique_ptr<PlantWorkspace> Plant::make_workspace() const {
@@ -94,17 +105,29 @@ void NonlinearArmPlant::switching(const Eigen::Ref<const Eigen::VectorXd>& x,
 BilinearPlant::BilinearPlant(BilinearModel model, bool linear)
     : model_(std::move(model)), linear_(linear) {}
 
+std::unique_ptr<PlantWorkspace> BilinearPlant::make_workspace() const {
+  auto workspace = std::make_unique<BilinearWorkspace>();
+  workspace->u.resize(input_size());
+  workspace->m.resize(state_size(), state_size());
+  workspace->c.resize(state_size());
+  return workspace;
+}
+
 void BilinearPlant::rhs(const Eigen::Ref<const Eigen::VectorXd>& x,
                         const Eigen::Ref<const Eigen::VectorXd>& u,
-                        Eigen::Ref<Eigen::VectorXd> xdot, PlantWorkspace&) const {
-  xdot.noalias() = model_.a() * x;
-  xdot.noalias() += model_.e() * u;
-  if (linear_) return;
-  const auto& f = model_.f();
-  for (std::size_t i = 0; i < f.size(); ++i) {
-    const double xi = x[static_cast<Eigen::Index>(i)];
-    if (xi != 0.0) xdot.noalias() += xi * (f[i] * u);
+                        Eigen::Ref<Eigen::VectorXd> xdot, PlantWorkspace& workspace) const {
+  if (typeid(workspace) != typeid(BilinearWorkspace)) {
+    throw std::invalid_argument("BilinearPlant::rhs: the workspace was made by another plant");
   }
+  // NOLINTNEXTLINE(cppcoreguidelines-pro-type-static-cast-downcast): its type was tested above
+  auto& w = static_cast<BilinearWorkspace&>(workspace);
+  if (!w.valid || w.u != u) {  // a new held input: M and c once, for the whole interval
+    w.u = u;
+    hold_dynamics(u, w.m, w.c);
+    w.valid = true;
+  }
+  xdot = w.c;
+  xdot.noalias() += w.m * x;
 }
 
 void BilinearPlant::jacobian(const Eigen::Ref<const Eigen::VectorXd>&,

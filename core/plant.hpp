@@ -47,9 +47,9 @@ class Plant {
                         const Eigen::Ref<const Eigen::VectorXd>& u,
                         Eigen::Ref<Eigen::MatrixXd> j) const;
   // Plants that are affine in x while the input is held, x' = M(u) x + c(u), can be stepped
-  // exactly over a sample (solvers/hold_propagator.hpp). The runner then integrates them from M
-  // and c alone, with CVODE too, formed once a sample: rhs(x, u) must be M(u) x + c(u) and
-  // jacobian(x, u) must be M(u).
+  // exactly over a sample (solvers/hold_propagator.hpp), from M and c alone: rhs(x, u) must be
+  // M(u) x + c(u) and jacobian(x, u) must be M(u), so that the exact step and CVODE integrate the
+  // same plant.
   virtual bool affine_under_hold() const { return false; }
   virtual void hold_dynamics(const Eigen::Ref<const Eigen::VectorXd>& u,
                              Eigen::Ref<Eigen::MatrixXd> m, Eigen::Ref<Eigen::VectorXd> c) const;
@@ -94,7 +94,10 @@ class BilinearPlant final : public Plant {
   std::string name() const override { return linear_ ? "linear" : "bilinear"; }
   int state_size() const override { return model_.state_size(); }
   int input_size() const override { return model_.input_size(); }
+  // M(u) and c(u) of the last input seen, formed again when u changes.
+  std::unique_ptr<PlantWorkspace> make_workspace() const override;
   using Plant::rhs;
+  // M(u) x + c(u) (hold_dynamics), which is eq. (37) rearranged: A x + E u + Σ x_i F_i u.
   void rhs(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& u,
            Eigen::Ref<Eigen::VectorXd> xdot, PlantWorkspace& workspace) const override;
   bool has_jacobian() const override { return true; }

@@ -86,35 +86,19 @@ ControllerRun run_controller(const ExperimentConfig& config, const ExperimentSet
     return run;
   }
 
-  // The plant's rhs with the held input; switching surfaces for the nonlinear arm's kinks. A plant
-  // affine in x under the hold (bilinear, linear) is x' = M x + c on each interval: M and c are
-  // formed once an interval (hold_dynamics), for the exact step or as CVODE's rhs and Jacobian.
+  // The plant's rhs with the held input; switching surfaces for the nonlinear arm's kinks.
   Eigen::VectorXd u_held = Eigen::VectorXd::Zero(m);
   const std::unique_ptr<PlantWorkspace> plant_workspace = plant.make_workspace();
-  const bool affine = plant.affine_under_hold();
-  Eigen::MatrixXd hold_matrix = Eigen::MatrixXd::Zero(n, n);
-  Eigen::VectorXd hold_offset = Eigen::VectorXd::Zero(n);
   OdeFunctions functions;
+  functions.rhs = [&](double, const OdeFunctions::ConstVector& x, OdeFunctions::Vector xdot) {
+    plant.rhs(x, u_held, xdot, *plant_workspace);
+  };
   OdeIntegratorSettings integrator_settings = config.plant.integrator;
-  if (affine) {
-    functions.rhs = [&](double, const OdeFunctions::ConstVector& x, OdeFunctions::Vector xdot) {
-      xdot = hold_offset;
-      xdot.noalias() += hold_matrix * x;
-    };
-    functions.jacobian = [&](double, const OdeFunctions::ConstVector&, OdeFunctions::Matrix j) {
-      j = hold_matrix;
+  if (plant.has_jacobian()) {
+    functions.jacobian = [&](double, const OdeFunctions::ConstVector& x, OdeFunctions::Matrix j) {
+      plant.jacobian(x, u_held, j);
     };
     integrator_settings.analytic_jacobian = true;
-  } else {
-    functions.rhs = [&](double, const OdeFunctions::ConstVector& x, OdeFunctions::Vector xdot) {
-      plant.rhs(x, u_held, xdot, *plant_workspace);
-    };
-    if (plant.has_jacobian()) {
-      functions.jacobian = [&](double, const OdeFunctions::ConstVector& x, OdeFunctions::Matrix j) {
-        plant.jacobian(x, u_held, j);
-      };
-      integrator_settings.analytic_jacobian = true;
-    }
   }
   if (config.plant.switching && plant.switching_count() > 0) {
     functions.switching_count = plant.switching_count();
@@ -123,8 +107,10 @@ ControllerRun run_controller(const ExperimentConfig& config, const ExperimentSet
     };
   }
   OdeIntegrator integrator(n, std::move(functions), integrator_settings);
-  const bool exact = config.plant.exact_hold && affine;
+  const bool exact = config.plant.exact_hold && plant.affine_under_hold();
   HoldPropagator propagator(n);
+  Eigen::MatrixXd hold_matrix(n, n);
+  Eigen::VectorXd hold_offset(n);
 
   const ScenarioConfig& s = config.scenario;
   Eigen::VectorXd x(n);
@@ -213,8 +199,8 @@ ControllerRun run_controller(const ExperimentConfig& config, const ExperimentSet
     phase = Clock::now();
     u_held = control.u;
     std::string failure, detail;
-    if (affine) plant.hold_dynamics(u_held, hold_matrix, hold_offset);
     if (exact) {
+      plant.hold_dynamics(u_held, hold_matrix, hold_offset);
       propagator.advance(hold_matrix, hold_offset, s.sample_time, x);
       if (!x.allFinite()) failure = "the state became non-finite";
     } else {

@@ -67,27 +67,40 @@ TEST_CASE("plants: bilinear rhs is eq. (37) and its Jacobian is exact", "[plant]
 
 TEST_CASE("plants: under a held input the affine plants are M x + c, and M is their Jacobian",
           "[plant]") {
-  // The runner integrates these plants from hold_dynamics alone (plant.hpp), also with CVODE.
+  // The exact step integrates these plants from hold_dynamics alone (plant.hpp), and their rhs
+  // is M x + c from a workspace that keeps M and c while u is unchanged.
   const PaperPlants p = paper();
   const sdre::BilinearPlant bilinear(p.model);
   const sdre::BilinearPlant linear(p.model, true);
   std::mt19937 generator(7);
   std::uniform_real_distribution<double> uniform(-1.0, 1.0);
   Eigen::MatrixXd m(4, 4), j(4, 4);
-  Eigen::VectorXd c(4), xdot(4);
+  Eigen::VectorXd c(4), xdot(4), fresh(4);
   for (const sdre::BilinearPlant* plant : {&bilinear, &linear}) {
     REQUIRE(plant->affine_under_hold());
+    const auto workspace = plant->make_workspace();  // one for every trial: u changes each time
     for (int trial = 0; trial < 20; ++trial) {
       const Eigen::Vector4d x =
           Eigen::Vector4d::NullaryExpr([&] { return 2.0 * uniform(generator); });
       const Eigen::VectorXd u =
           Eigen::VectorXd::NullaryExpr(6, [&] { return 0.05 * uniform(generator); });
+      // Eq. (37) as written: A x + B(x) u, B(x) = E + Σ x_i F_i (E alone for the linear plant).
+      const Eigen::VectorXd reference =
+          p.model.a() * x + (plant == &linear ? p.model.e() : p.model.B(x)) * u;
       plant->hold_dynamics(u, m, c);
-      plant->rhs(x, u, xdot);
-      CHECK((m * x + c - xdot).norm() <= 1e-13 * (m.norm() * x.norm() + c.norm()));
+      const double scale = m.norm() * x.norm() + c.norm();
+      CHECK((m * x + c - reference).norm() <= 1e-13 * scale);
+      plant->rhs(x, u, xdot, *workspace);
+      CHECK((xdot - reference).norm() <= 1e-13 * scale);
+      plant->rhs(x, u, fresh);  // a workspace of its own: no M or c carried over
+      CHECK(xdot == fresh);
       plant->jacobian(x, u, j);
       CHECK(m == j);
     }
+    const auto nonlinear_workspace = sdre::NonlinearArmPlant(p.arm, p.op).make_workspace();
+    CHECK_THROWS_AS(
+        plant->rhs(Eigen::Vector4d::Zero(), Eigen::VectorXd::Zero(6), xdot, *nonlinear_workspace),
+        std::invalid_argument);
   }
 }
 
