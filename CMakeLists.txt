@@ -47,7 +47,6 @@ find_package(SUNDIALS REQUIRED COMPONENTS cvode nvecserial sunmatrixdense sunlin
 find_package(NLopt REQUIRED CONFIG HINTS /usr/lib/x86_64-linux-gnu/cmake/nlopt_cxx /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/nlopt_cxx)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)   # Ipopt 3.11 has only ipopt.pc
-find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3.11 REQUIRED)
 find_package(Threads REQUIRED)
@@ -55,6 +54,13 @@ find_package(Python3 REQUIRED COMPONENTS Interpreter)
 
 include(GNUInstallDirs)
 find_library(SLICOT_LIBRARY slicot REQUIRED)
+# libyaml (libyaml-dev) has a pkg-config file but no CMake package: an imported target, which
+# sdreConfig.cmake recreates, keeps absolute paths out of the export.
+find_library(LIBYAML_LIBRARY yaml REQUIRED)
+find_path(LIBYAML_INCLUDE_DIR yaml.h REQUIRED)
+add_library(LibYAML::LibYAML UNKNOWN IMPORTED)
+set_target_properties(LibYAML::LibYAML PROPERTIES IMPORTED_LOCATION ${LIBYAML_LIBRARY}
+                                                  INTERFACE_INCLUDE_DIRECTORIES ${LIBYAML_INCLUDE_DIR})
 include(cmake/sdreLinkDeps.cmake)  # sdre_run_deps, sdre_yaml, sdre_slicot: static or shared
 
 # Debian's matplotlib/numpy import only under the system interpreter, not the one on PATH.
@@ -125,7 +131,7 @@ target_compile_definitions(sdre_analysis PRIVATE SDRE_SYSTEM_PYTHON="${SDRE_SYST
 
 sdre_folder_library(sdre_experiments experiments)
 target_link_libraries(sdre_experiments PUBLIC sdre_analysis $<BUILD_INTERFACE:sdre_yaml>
-                                              $<INSTALL_INTERFACE:yaml-cpp>
+                                              $<INSTALL_INTERFACE:LibYAML::LibYAML>
                                               nlohmann_json::nlohmann_json CLI11::CLI11
                                               Threads::Threads)
 # SLICOT (libslicot-dev): the SB02MD baseline of `sdre bench riccati`, nothing else.

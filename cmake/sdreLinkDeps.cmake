@@ -1,7 +1,7 @@
 # How the programs of this build link the libraries every `sdre run` needs (issue 4: a run's
 # process start is dominated by loading shared libraries; benchmarks/README.md). Defines
 #   sdre_run_deps  SUNDIALS CVODE (+ nvecserial, sunmatrixdense, sunlinsoldense) and LAPACK/BLAS
-#   sdre_yaml      yaml-cpp
+#   sdre_yaml      libyaml (experiments/yaml_reader.cpp)
 #   sdre_slicot    SLICOT (only `sdre bench riccati` and the tests call it) with LAPACK/BLAS
 # With SDRE_STATIC_DEPS (default ON where Debian's .a files are all found) they are the static
 # archives, with the Fortran runtime LAPACK needs (libgfortran.a, libquadmath.a from GCC's own
@@ -37,7 +37,7 @@ sdre_find_archive(sdre_a_cvode libsundials_cvode.a)
 sdre_find_archive(sdre_a_nvecserial libsundials_nvecserial.a)
 sdre_find_archive(sdre_a_sunmatrixdense libsundials_sunmatrixdense.a)
 sdre_find_archive(sdre_a_sunlinsoldense libsundials_sunlinsoldense.a)
-sdre_find_archive(sdre_a_yaml libyaml-cpp.a)
+sdre_find_archive(sdre_a_yaml libyaml.a)
 sdre_find_archive(sdre_a_slicot libslicot.a)
 sdre_find_archive(sdre_a_lapack liblapack.a)
 sdre_find_archive(sdre_a_blas libblas.a)
@@ -49,21 +49,21 @@ if(sdre_static_missing)
 else()
   set(sdre_static_default ON)
 endif()
-option(SDRE_STATIC_DEPS "Link SUNDIALS, yaml-cpp, LAPACK, BLAS, SLICOT and the Fortran runtime statically into the programs (faster process start)" ${sdre_static_default})
+option(SDRE_STATIC_DEPS "Link SUNDIALS, libyaml, LAPACK, BLAS, SLICOT and the Fortran runtime statically into the programs (faster process start)" ${sdre_static_default})
 if(SDRE_STATIC_DEPS AND sdre_static_missing)
   message(WARNING "SDRE_STATIC_DEPS: no ${sdre_static_missing} (Debian: libsundials-dev, "
-                  "libyaml-cpp-dev, libslicot-dev, liblapack-dev, libblas-dev, libgfortran-12-dev, "
+                  "libyaml-dev, libslicot-dev, liblapack-dev, libblas-dev, libgfortran-12-dev, "
                   "libgcc-12-dev; scripts/install-deps); linking the shared libraries instead")
   set(SDRE_STATIC_DEPS OFF CACHE BOOL "" FORCE)
 elseif(NOT SDRE_STATIC_DEPS AND sdre_static_missing)
-  message(STATUS "sdre: shared SUNDIALS, yaml-cpp, LAPACK, SLICOT (no ${sdre_static_missing})")
+  message(STATUS "sdre: shared SUNDIALS, libyaml, LAPACK, SLICOT (no ${sdre_static_missing})")
 endif()
 
 add_library(sdre_run_deps INTERFACE)
 add_library(sdre_yaml INTERFACE)
 add_library(sdre_slicot INTERFACE)
 if(SDRE_STATIC_DEPS)
-  message(STATUS "sdre: static SUNDIALS, yaml-cpp, LAPACK, BLAS, SLICOT, gfortran (SDRE_STATIC_DEPS)")
+  message(STATUS "sdre: static SUNDIALS, libyaml, LAPACK, BLAS, SLICOT, gfortran (SDRE_STATIC_DEPS)")
   # In link order: each archive before the ones it needs. The headers are in /usr/include.
   add_library(sdre_lapack_static INTERFACE)
   target_link_libraries(sdre_lapack_static INTERFACE ${sdre_a_lapack} ${sdre_a_blas}
@@ -76,7 +76,7 @@ if(SDRE_STATIC_DEPS)
 else()
   target_link_libraries(sdre_run_deps INTERFACE LAPACK::LAPACK SUNDIALS::cvode SUNDIALS::nvecserial
                                                 SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense)
-  target_link_libraries(sdre_yaml INTERFACE yaml-cpp)
+  target_link_libraries(sdre_yaml INTERFACE LibYAML::LibYAML)
   target_link_libraries(sdre_slicot INTERFACE ${SLICOT_LIBRARY} LAPACK::LAPACK)
 endif()
 

@@ -32,7 +32,7 @@ elseif(sdre_static_program_choice STREQUAL "ON")
                         "SDRE_FUZZ (use AUTO or OFF)")
   elseif(NOT SDRE_STATIC_DEPS)
     message(FATAL_ERROR "SDRE_STATIC_PROGRAM=ON needs SDRE_STATIC_DEPS (the static archives of "
-                        "SUNDIALS, yaml-cpp, LAPACK, BLAS, SLICOT and the Fortran runtime)")
+                        "SUNDIALS, libyaml, LAPACK, BLAS, SLICOT and the Fortran runtime)")
   elseif(NOT sdre_static_program_possible)
     message(FATAL_ERROR "SDRE_STATIC_PROGRAM=ON: a program linked with -static does not link here "
                         "(glibc's and libstdc++'s archives: libc6-dev, libstdc++-12-dev)")

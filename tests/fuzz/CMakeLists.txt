@@ -8,7 +8,7 @@ add_library(sdre_fuzz_readers STATIC
   ${CMAKE_SOURCE_DIR}/experiments/arm_file.cpp ${CMAKE_SOURCE_DIR}/experiments/experiment_file.cpp
   ${CMAKE_SOURCE_DIR}/experiments/care_problem.cpp ${CMAKE_SOURCE_DIR}/experiments/json_io.cpp
   ${CMAKE_SOURCE_DIR}/experiments/yaml_reader.cpp)
-target_link_libraries(sdre_fuzz_readers PUBLIC sdre_core yaml-cpp nlohmann_json::nlohmann_json
+target_link_libraries(sdre_fuzz_readers PUBLIC sdre_core LibYAML::LibYAML nlohmann_json::nlohmann_json
                                         PRIVATE sdre_warnings)
 add_custom_target(sdre_fuzz_targets)
 foreach(name arm_file_fuzz experiment_file_fuzz care_problem_fuzz)

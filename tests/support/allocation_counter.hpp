@@ -4,7 +4,7 @@
 //   tests/support/allocation_counter.cpp);
 // - every malloc, calloc and realloc called from the objects linked into the test binary: the
 //   tests, sdre's static libraries, and the static archives of its dependencies when
-//   SDRE_STATIC_DEPS is on (SUNDIALS, LAPACK, yaml-cpp). The binary is linked with the linker's
+//   SDRE_STATIC_DEPS is on (SUNDIALS, LAPACK, libyaml). The binary is linked with the linker's
 //   --wrap for those three (tests/CMakeLists.txt). This part matters: Eigen allocates its
 //   dynamic matrices with std::malloc, not operator new.
 // Not counted: what shared libraries allocate inside themselves (libstdc++.so's own code, libc,
