@@ -3,8 +3,8 @@
 // file, its key path and its line, so that every error says where and what was expected, and
 // every mapping declares its keys, so that a typo is an error instead of a silently unused key.
 // The parser is libyaml's (Debian libyaml-dev): its document loader gives the node graph with
-// each node's position, which is all this reader needs (and it reads the two files of a run
-// about ten times faster than yaml-cpp did; benchmarks/README.md, ninth session).
+// each node's position, which is all this reader needs. (yaml-cpp, before, took 3.8 M of a 1 s
+// run's 52 M instructions to read the experiment and the arm; now 0.8 M: benchmarks/README.md.)
 #include <Eigen/Core>
 #include <cstdint>
 #include <initializer_list>
