@@ -72,6 +72,7 @@ if(SDRE_STATIC_DEPS)
     ${sdre_a_cvode} ${sdre_a_sunlinsoldense} ${sdre_a_sunmatrixdense} ${sdre_a_nvecserial}
     sdre_lapack_static)
   target_link_libraries(sdre_yaml INTERFACE ${sdre_a_yaml})
+  target_include_directories(sdre_yaml INTERFACE ${LIBYAML_INCLUDE_DIR})
   target_link_libraries(sdre_slicot INTERFACE ${sdre_a_slicot} sdre_lapack_static)
 else()
   target_link_libraries(sdre_run_deps INTERFACE LAPACK::LAPACK SUNDIALS::cvode SUNDIALS::nvecserial

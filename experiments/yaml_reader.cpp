@@ -85,13 +85,39 @@ std::string position(const std::string& name, const yaml_mark_t& mark) {
   return name + ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1);
 }
 
-std::string syntax_error(const yaml_parser_t& parser, const std::string& name) {
-  std::string message = position(name, parser.problem_mark) + ": YAML syntax error: ";
-  if (parser.error == YAML_MEMORY_ERROR) return message + "out of memory";
-  message += parser.problem != nullptr ? parser.problem : "unreadable input";
+std::string syntax_error(const yaml_parser_t& parser, const std::string& text,
+                         const std::string& name) {
+  if (parser.error == YAML_MEMORY_ERROR) return name + ": YAML parser: out of memory";
   if (parser.error == YAML_READER_ERROR) {
-    message += " at byte " + std::to_string(parser.problem_offset);
-  } else if (parser.context != nullptr) {
+    // The reader reports a byte offset only: the line and column (in characters, as libyaml's
+    // marks: UTF-8 continuation bytes are not counted) are counted here.
+    const std::size_t offset = std::min(parser.problem_offset, text.size());
+    yaml_mark_t mark{};
+    for (std::size_t i = 0; i < offset; ++i) {
+      if (text[i] == '\n') {
+        ++mark.line;
+        mark.column = 0;
+      } else if ((static_cast<unsigned char>(text[i]) & 0xC0U) != 0x80U) {
+        ++mark.column;
+      }
+    }
+    std::string message = position(name, mark) + ": not YAML text: ";
+    message += parser.problem != nullptr ? parser.problem : "unreadable input";
+    if (offset < text.size()) {
+      constexpr char kHex[] = "0123456789abcdef";
+      const auto byte = static_cast<unsigned char>(text[offset]);
+      message += std::string(" (byte 0x") + kHex[byte >> 4] + kHex[byte & 15] + ")";
+    }
+    return message + "; YAML files are UTF-8 text";
+  }
+  std::string message = position(name, parser.problem_mark) + ": YAML syntax error: ";
+  if (parser.error == YAML_COMPOSER_ERROR && parser.context != nullptr) {
+    // "found duplicate anchor; first occurrence" at the context mark, "second occurrence" here.
+    return message + parser.context + " at line " + std::to_string(parser.context_mark.line + 1) +
+           ", " + (parser.problem != nullptr ? parser.problem : "") + " here";
+  }
+  message += parser.problem != nullptr ? parser.problem : "unreadable input";
+  if (parser.context != nullptr) {
     message += std::string(" (") + parser.context + " at line " +
                std::to_string(parser.context_mark.line + 1) + ")";
   }
@@ -245,15 +271,23 @@ YamlValue YamlValue::operator[](std::size_t index) const {
 double YamlValue::as_double() const {
   if (!is_scalar()) fail("a number");
   // What yaml-cpp's conversion accepted before: a decimal number with an optional sign and
-  // trailing blanks (no leading ones); .inf and .nan too, which are not finite.
+  // trailing white space (none leading); .inf and .nan too, which are not finite.
   std::string_view text = scalar_text(document_->node(node_));
   if (text.size() > 1 && text[0] == '+' && text[1] != '-' && text[1] != '+') text.remove_prefix(1);
-  while (!text.empty() && (text.back() == ' ' || text.back() == '\t' || text.back() == '\n'))
+  while (!text.empty() &&
+         std::string_view(" \t\n\r\v\f").find(text.back()) != std::string_view::npos)
     text.remove_suffix(1);
+  const char* const first = text.data();
+  const char* const last = first + text.size();
   double value = 0.0;
-  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
-  if (error != std::errc() || end != text.data() + text.size() || !std::isfinite(value))
-    fail("a finite number");
+  std::from_chars_result read = std::from_chars(first, last, value);
+  if (read.ec == std::errc::result_out_of_range) {
+    // Beyond double's range: 1e-400 is read as 0, as before; 1e400 is not finite below.
+    long double wide = 0.0L;
+    read = std::from_chars(first, last, wide);
+    value = static_cast<double>(wide);
+  }
+  if (read.ec != std::errc() || read.ptr != last || !std::isfinite(value)) fail("a finite number");
   return value;
 }
 
@@ -336,16 +370,20 @@ YamlValue parse_yaml_string(const std::string& text, const std::string& name) {
                                text.size());
   auto document = std::make_shared<detail::YamlDocument>();
   if (yaml_parser_load(&parser, &document->document) == 0)
-    throw std::invalid_argument(syntax_error(parser, name));
+    throw std::invalid_argument(syntax_error(parser, text, name));
   document->loaded = true;
-  // One document a file: a second one would not be read, so it is an error, not ignored.
-  detail::YamlDocument next;
-  if (yaml_parser_load(&parser, &next.document) == 0)
-    throw std::invalid_argument(syntax_error(parser, name));
-  next.loaded = true;
-  if (next.size() > 0) {
-    throw std::invalid_argument(position(name, next.node(1).start_mark) +
-                                ": a second YAML document (one document a file is read)");
+  // One document a file: a second one would not be read, so it is an error, not ignored. An
+  // empty one (a trailing `---`, or one with comments only) holds nothing to lose.
+  for (;;) {
+    detail::YamlDocument next;
+    if (yaml_parser_load(&parser, &next.document) == 0)
+      throw std::invalid_argument(syntax_error(parser, text, name));
+    next.loaded = true;
+    if (next.size() == 0) break;  // the end of the text
+    if (kind_of(next, 1) != Kind::kNull) {
+      throw std::invalid_argument(position(name, next.node(1).start_mark) +
+                                  ": a second YAML document (one document a file is read)");
+    }
   }
   reject_repeated_keys(*document, name);
   return YamlValue(document, document->size() > 0 ? 1 : 0, name, "");

@@ -79,8 +79,9 @@ class YamlValue {
 
 // The text of an input file; a missing or unreadable file throws std::invalid_argument.
 std::string read_input_file(const std::string& file);
-// Parses text (named `name` in messages); a syntax error, a key given twice in one mapping or a
-// second document in the text throws std::invalid_argument with the location.
+// Parses UTF-8 text (named `name` in messages); a syntax error, bytes that are not UTF-8 text, a
+// key given twice in one mapping or a second document that is not empty throws
+// std::invalid_argument with the location.
 // load_yaml_file(f) is parse_yaml_string(read_input_file(f), f).
 YamlValue parse_yaml_string(const std::string& text, const std::string& name);
 YamlValue load_yaml_file(const std::string& file);

@@ -1,6 +1,7 @@
 #include "experiments/yaml_reader.hpp"
 
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -44,6 +45,11 @@ TEST_CASE("yaml reader: numbers are decimal and finite") {
   CHECK(number("'7'") == 7.0);  // quoted, as before
   CHECK(number("0.1") == 0.1);  // correctly rounded
   CHECK(number("2.2250738585072014e-308") == 2.2250738585072014e-308);
+  CHECK(number("4e-320") == 4e-320);  // subnormal
+  CHECK(number("1e-400") == 0.0);     // below double's range: zero, as yaml-cpp read it
+  CHECK(std::signbit(number("-1e-400")));
+  CHECK(number("\"5\\r\"") == 5.0);  // trailing white space in a quoted scalar
+  CHECK(number("\"5\\t\\n\"") == 5.0);
   const auto as_double = [](const sdre::YamlValue& v) { return v.as_double(); };
   for (const char* bad : {"0x10", "1_000", "1e400", ".inf", "-.inf", ".nan", "abc", "5e", "''",
                           "1 2", "+-1", "--1", "' 1'"}) {
@@ -144,11 +150,25 @@ TEST_CASE("yaml reader: syntax errors and a second document are errors with the 
   CHECK_THAT(parse_error("a: 1\nb: [1, 2\n"),
              Catch::StartsWith("f.yaml:3:1: YAML syntax error: did not find expected ',' or ']'"));
   CHECK_THAT(parse_error("a: 1\n b: 2\n"), Catch::StartsWith("f.yaml:2:3: YAML syntax error: "));
-  CHECK_THAT(parse_error("a: \"\xff\"\n"),
-             Catch::Contains("YAML syntax error: invalid leading UTF-8 octet at byte 4"));
+  // Text that is not UTF-8 (a Latin-1 degree sign in a comment): the line of the byte.
+  CHECK(parse_error("a: 1\nb: 2 # \xb0\n") ==
+        "f.yaml:2:8: not YAML text: invalid leading UTF-8 octet (byte 0xb0); YAML files are "
+        "UTF-8 text");
+  CHECK_THAT(parse_error("a: 1\nb: \"\xc2\xb0\" # \xb0\n"),  // a degree sign, then a bad byte
+             Catch::StartsWith("f.yaml:2:10: not YAML text"));
+  CHECK_THAT(parse_error("a: 1\n\nb: \x01\n"),
+             Catch::StartsWith("f.yaml:3:4: not YAML text: control characters are not allowed"));
   CHECK(parse_error("a: 1\n---\nb: 2\n") ==
         "f.yaml:3:1: a second YAML document (one document a file is read)");
+  CHECK(parse_error("a: 1\n---\n---\nb: 2\n") ==
+        "f.yaml:4:1: a second YAML document (one document a file is read)");
   CHECK_THAT(parse_error("a: 1\n---\nb: [\n"), Catch::Contains("YAML syntax error"));
+  // An empty second document (a trailing ---, or comments only) holds nothing to lose.
+  CHECK(parse("a: 1\n---\n").required("a").as_double() == 1.0);
+  CHECK(parse("a: 1\n---\n# nothing\n").required("a").as_double() == 1.0);
+  CHECK(parse_error("a: &x 1\nb: &x 2\n") ==
+        "f.yaml:2:4: YAML syntax error: found duplicate anchor; first occurrence at line 1, "
+        "second occurrence here");
   // An empty text is an empty document: nothing, whose keys are missing.
   const sdre::YamlValue empty = parse("");
   CHECK_FALSE(empty.is_map());
