@@ -1,6 +1,8 @@
 #include "core/plant.hpp"
 
+#include <limits>
 #include <stdexcept>
+#include <string>
 #include <typeinfo>
 #include <utility>
 
@@ -20,11 +22,23 @@ class NonlinearArmWorkspace final : public PlantWorkspace {
 // product, not the 2 + n of A x + E u + Σ x_i F_i u.
 class BilinearWorkspace final : public PlantWorkspace {
  public:
-  bool valid = false;  // u, m and c are set
-  Eigen::VectorXd u;
+  Eigen::VectorXd u;  // NaN until the first call: equal to no input
   Eigen::MatrixXd m;
   Eigen::VectorXd c;
 };
+
+// The workspace as the Workspace type `plant` made: a type test and a static_cast rather than a
+// dynamic_cast (a call into the C++ runtime) on a path CVODE takes tens of thousands of times a
+// second.
+template <class Workspace>
+Workspace& workspace_of(PlantWorkspace& workspace, const char* plant) {
+  if (typeid(workspace) != typeid(Workspace)) {
+    throw std::invalid_argument(std::string(plant) +
+                                "::rhs: the workspace was made by another plant");
+  }
+  // NOLINTNEXTLINE(cppcoreguidelines-pro-type-static-cast-downcast): its type was tested above
+  return static_cast<Workspace&>(workspace);
+}
 
 }  // namespace
 
@@ -70,13 +84,7 @@ std::unique_ptr<PlantWorkspace> NonlinearArmPlant::make_workspace() const {
 void NonlinearArmPlant::rhs(const Eigen::Ref<const Eigen::VectorXd>& x,
                             const Eigen::Ref<const Eigen::VectorXd>& u,
                             Eigen::Ref<Eigen::VectorXd> xdot, PlantWorkspace& workspace) const {
-  // A type test and a static_cast rather than a dynamic_cast (a call into the C++ runtime) on a
-  // path CVODE takes tens of thousands of times a second.
-  if (typeid(workspace) != typeid(NonlinearArmWorkspace)) {
-    throw std::invalid_argument("NonlinearArmPlant::rhs: the workspace was made by another plant");
-  }
-  // NOLINTNEXTLINE(cppcoreguidelines-pro-type-static-cast-downcast): its type was tested above
-  auto& w = static_cast<NonlinearArmWorkspace&>(workspace);
+  auto& w = workspace_of<NonlinearArmWorkspace>(workspace, "NonlinearArmPlant");
   const int n = arm_.joints();
   w.q = op_.q + x.head(n);
   w.theta = op_.theta + u;
@@ -107,7 +115,7 @@ BilinearPlant::BilinearPlant(BilinearModel model, bool linear)
 
 std::unique_ptr<PlantWorkspace> BilinearPlant::make_workspace() const {
   auto workspace = std::make_unique<BilinearWorkspace>();
-  workspace->u.resize(input_size());
+  workspace->u.setConstant(input_size(), std::numeric_limits<double>::quiet_NaN());
   workspace->m.resize(state_size(), state_size());
   workspace->c.resize(state_size());
   return workspace;
@@ -116,15 +124,10 @@ std::unique_ptr<PlantWorkspace> BilinearPlant::make_workspace() const {
 void BilinearPlant::rhs(const Eigen::Ref<const Eigen::VectorXd>& x,
                         const Eigen::Ref<const Eigen::VectorXd>& u,
                         Eigen::Ref<Eigen::VectorXd> xdot, PlantWorkspace& workspace) const {
-  if (typeid(workspace) != typeid(BilinearWorkspace)) {
-    throw std::invalid_argument("BilinearPlant::rhs: the workspace was made by another plant");
-  }
-  // NOLINTNEXTLINE(cppcoreguidelines-pro-type-static-cast-downcast): its type was tested above
-  auto& w = static_cast<BilinearWorkspace&>(workspace);
-  if (!w.valid || w.u != u) {  // a new held input: M and c once, for the whole interval
+  auto& w = workspace_of<BilinearWorkspace>(workspace, "BilinearPlant");
+  if (w.u != u) {  // a new held input: M and c once, for the whole interval
     w.u = u;
     hold_dynamics(u, w.m, w.c);
-    w.valid = true;
   }
   xdot = w.c;
   xdot.noalias() += w.m * x;

@@ -167,6 +167,10 @@ YamlValue YamlValue::child(int node, std::string path) const {
   return YamlValue(document_, node, file_, std::move(path));
 }
 
+std::string YamlValue::key_path(const std::string& key) const {
+  return path_.empty() ? key : path_ + "." + key;
+}
+
 bool YamlValue::is_map() const { return kind_of(*document_, node_) == Kind::kMap; }
 bool YamlValue::is_sequence() const { return kind_of(*document_, node_) == Kind::kSequence; }
 bool YamlValue::is_scalar() const { return kind_of(*document_, node_) == Kind::kScalar; }
@@ -224,8 +228,7 @@ void YamlValue::allow_only(std::initializer_list<const char*> keys) const {
     if (!known) {
       std::string list;
       for (const char* allowed : keys) list += (list.empty() ? "" : ", ") + std::string(allowed);
-      child(pair.key, path_.empty() ? key : path_ + "." + key)
-          .fail("one of the keys {" + list + "}");
+      child(pair.key, key_path(key)).fail("one of the keys {" + list + "}");
     }
   }
 }
@@ -236,12 +239,13 @@ YamlValue YamlValue::required(const std::string& key) const {
   if (!is_map()) fail("a mapping with the key '" + key + "'");
   const int value = find(key);
   if (value == 0) throw std::invalid_argument(where() + ": missing required key '" + key + "'");
-  return child(value, path_.empty() ? key : path_ + "." + key);
+  return child(value, key_path(key));
 }
 
 std::optional<YamlValue> YamlValue::optional(const std::string& key) const {
-  if (!has(key)) return std::nullopt;
-  return required(key);
+  const int value = find(key);
+  if (value == 0) return std::nullopt;
+  return child(value, key_path(key));
 }
 
 std::vector<std::string> YamlValue::keys() const {

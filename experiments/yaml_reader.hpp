@@ -66,6 +66,8 @@ class YamlValue {
 
  private:
   YamlValue child(int node, std::string path) const;
+  // The path of the entry `key` of this mapping: "key" at the root, else "path.key".
+  std::string key_path(const std::string& key) const;
   // The value of the mapping entry `key`, or 0.
   int find(std::string_view key) const;
   // The name of a mapping key; a key that is not a plain scalar (`? [a, b]`) is an input error.
