@@ -3,7 +3,7 @@ BUILD ?= build
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
 
-.PHONY: all deps configure build test demo bench format lint clean test-sanitize fuzz
+.PHONY: all deps configure build test demo bench format lint clean test-sanitize test-thread fuzz
 
 all: build
 
@@ -65,6 +65,16 @@ test-sanitize: deps
 	@cmake --preset asan-ubsan > /dev/null
 	@cmake --build --preset asan-ubsan -j $(JOBS) -- --no-print-directory
 	@ctest --preset asan-ubsan -j $(JOBS)
+
+# ThreadSanitizer over the one part of sdre that runs on two threads, TrajectoryCsvStream
+# (analysis/trajectory.cpp), and its tests ([csv]): g++ on the two files, about 30 s.
+test-thread: deps
+	@mkdir -p $(BUILD)-tsan
+	@printf '#define CATCH_CONFIG_MAIN\n#include <catch2/catch.hpp>\n' > $(BUILD)-tsan/catch_main.cpp
+	@g++ -std=c++20 -O1 -g -fsanitize=thread -DSDRE_CLI_PATH='""' -I. -I/usr/include/eigen3 \
+	  $(BUILD)-tsan/catch_main.cpp tests/analysis/trajectory_test.cpp analysis/trajectory.cpp \
+	  -o $(BUILD)-tsan/trajectory_test -pthread
+	@TSAN_OPTIONS=halt_on_error=1 $(BUILD)-tsan/trajectory_test "[csv]"
 
 # libFuzzer targets of tests/fuzz (clang++, preset fuzz, tree build-fuzz), each for FUZZ_SECONDS
 # (0: no limit) or FUZZ_RUNS executions, whichever comes first. New inputs go to

@@ -1,15 +1,19 @@
 #include "analysis/trajectory.hpp"
 
+#include <pthread.h>
+#include <sched.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <charconv>
+#include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <stdexcept>
 #include <string>
 #include <system_error>
+#include <thread>
 #include <utility>
 
 namespace sdre {
@@ -79,6 +83,10 @@ class AtomicFile {
     if (file_ == nullptr) {
       throw std::runtime_error(path_ + ": cannot be written (" + std::strerror(errno) + ")");
     }
+    // Every write is a whole block already; and without a buffer of its own, a write from
+    // TrajectoryCsvStream's thread allocates nothing (its first malloc would make the thread
+    // an arena of its own: 64 MiB of address space and its first page faults).
+    std::setvbuf(file_, nullptr, _IONBF, 0);
   }
   ~AtomicFile() {
     if (file_ == nullptr) return;
@@ -146,6 +154,12 @@ void TrajectorySamples::reserve(std::size_t count, Eigen::Index states, Eigen::I
 }
 
 void TrajectorySamples::push_back(const TrajectorySample& sample) {
+  if (pinned_ && (scalars_.size() == scalars_.capacity() ||
+                  vectors_.capacity() - vectors_.size() <
+                      static_cast<std::size_t>(states_ + inputs_ + 2 * tendons_))) {
+    throw std::length_error(
+        "trajectory: more samples than reserved while its CSV is being written");
+  }
   if (sample.tension.size() != sample.elongation.size()) {
     throw std::invalid_argument("trajectory: a sample with " +
                                 std::to_string(sample.elongation.size()) + " elongations and " +
@@ -159,9 +173,18 @@ void TrajectorySamples::push_back(const TrajectorySample& sample) {
   append(vectors_, sample.tension);
 }
 
-TrajectorySampleView TrajectorySamples::operator[](std::size_t k) const {
-  const double* x =
-      vectors_.data() + k * static_cast<std::size_t>(states_ + inputs_ + 2 * tendons_);
+TrajectorySamples::BlockView TrajectorySamples::blocks() const {
+  BlockView view;
+  view.scalars_ = scalars_.data();
+  view.vectors_ = vectors_.data();
+  view.states_ = states_;
+  view.inputs_ = inputs_;
+  view.tendons_ = tendons_;
+  return view;
+}
+
+TrajectorySampleView TrajectorySamples::BlockView::operator[](std::size_t k) const {
+  const double* x = vectors_ + k * static_cast<std::size_t>(states_ + inputs_ + 2 * tendons_);
   const double* u = x + states_;
   const double* elongation = u + inputs_;
   const double* tension = elongation + tendons_;
@@ -169,6 +192,8 @@ TrajectorySampleView TrajectorySamples::operator[](std::size_t k) const {
   return {scalars_[k], Map(x, states_), Map(u, inputs_), Map(elongation, tendons_),
           Map(tension, tendons_)};
 }
+
+TrajectorySampleView TrajectorySamples::operator[](std::size_t k) const { return blocks()[k]; }
 
 std::string Trajectory::csv() const {
   std::string out = csv_header(*this);
@@ -190,6 +215,143 @@ void Trajectory::write_csv(const std::string& path) const {
   }
   file.write(block);
   file.commit();
+}
+
+namespace {
+
+constexpr std::size_t kFinished = std::size_t{1} << (8 * sizeof(std::size_t) - 1);
+// The loop publishes once every this many samples. The writer polls published_, so every store
+// takes its cache line back from the other CPU; and lagging a few samples behind, the writer does
+// not read the lines the loop is writing.
+constexpr std::size_t kSamplesPerPublish = 16;
+// How long either thread spins for the other before it sleeps. Sleeping is cheap, but here a CPU
+// woken from sleep ran again only after 0.2-0.3 ms (benchmarks/README.md, tenth session): about
+// what a spin costs the other, idle CPU, and much more than the waits a run has.
+constexpr auto kSpinFor = std::chrono::microseconds(500);
+
+// Spins until `ready()` or kSpinFor has passed; says which.
+template <class Ready>
+bool spin_until(Ready ready) {
+  const auto until = std::chrono::steady_clock::now() + kSpinFor;
+  for (;;) {
+    for (int i = 0; i < 64; ++i) {
+      if (ready()) return true;
+#if defined(__x86_64__) || defined(__i386__)
+      __builtin_ia32_pause();  // lets the other hardware thread of a core run meanwhile
+#endif
+    }
+    if (std::chrono::steady_clock::now() > until) return ready();
+  }
+}
+
+// A CPU this process may run on other than the one it is on, or -1.
+int other_cpu() {
+  cpu_set_t allowed;
+  CPU_ZERO(&allowed);
+  if (sched_getaffinity(0, sizeof(allowed), &allowed) != 0) return -1;
+  const int current = sched_getcpu();
+  for (int cpu = 0; cpu < CPU_SETSIZE; ++cpu) {
+    if (cpu != current && CPU_ISSET(cpu, &allowed)) return cpu;
+  }
+  return -1;
+}
+
+}  // namespace
+
+class TrajectoryCsvStream::File : public AtomicFile {
+ public:
+  using AtomicFile::AtomicFile;
+};
+
+TrajectoryCsvStream::TrajectoryCsvStream(Trajectory& trajectory, const std::string& path)
+    : trajectory_(trajectory),
+      blocks_(trajectory.samples.blocks()),
+      certificate_(trajectory.has_certificate),
+      file_(std::make_unique<File>(path)),
+      block_(csv_header(trajectory)) {
+  // Room for a block and more than a row of the longest numbers: the writer never allocates.
+  block_.reserve(kCsvBlock + 4 * row_estimate(trajectory));
+  trajectory_.samples.set_pinned(true);
+  const int cpu = other_cpu();
+  if (cpu < 0) return;  // one CPU: finish() writes it all
+  // The writer starts on the other CPU: left to the scheduler, a new thread here waited behind
+  // the loop's for up to a scheduler tick (4 ms; benchmarks/README.md, tenth session). Once
+  // running it may move anywhere the process may. It is detached: finish() waits for done_, its
+  // last touch of this object, and not for the thread's exit (a join that sleeps is 0.2-0.3 ms).
+  cpu_set_t place;
+  CPU_ZERO(&place);
+  CPU_SET(cpu, &place);
+  pthread_attr_t attributes;
+  if (pthread_attr_init(&attributes) != 0) return;
+  pthread_attr_setaffinity_np(&attributes, sizeof(place), &place);
+  pthread_attr_setdetachstate(&attributes, PTHREAD_CREATE_DETACHED);
+  const auto body = [](void* stream) -> void* {
+    cpu_set_t allowed;
+    CPU_ZERO(&allowed);
+    if (sched_getaffinity(getpid(), sizeof(allowed), &allowed) == 0)
+      sched_setaffinity(0, sizeof(allowed), &allowed);
+    static_cast<TrajectoryCsvStream*>(stream)->write_published();
+    return nullptr;
+  };
+  pthread_t thread{};
+  in_background_ = writer_running_ = pthread_create(&thread, &attributes, body, this) == 0;
+  pthread_attr_destroy(&attributes);
+}
+
+TrajectoryCsvStream::~TrajectoryCsvStream() {
+  stop_writer();
+  trajectory_.samples.set_pinned(false);
+}
+
+void TrajectoryCsvStream::publish(std::size_t count) {
+  if (count - last_published_ < kSamplesPerPublish) return;
+  last_published_ = count;
+  published_.store(count, std::memory_order_release);
+  published_.notify_one();  // a load, but for a writer that went to sleep
+}
+
+void TrajectoryCsvStream::write_published() {
+  try {
+    for (;;) {
+      const std::size_t published = published_.load(std::memory_order_acquire);
+      for (const std::size_t count = published & ~kFinished; written_ < count; ++written_) {
+        append_row(block_, blocks_[written_], certificate_);
+        if (block_.size() >= kCsvBlock) {
+          file_->write(block_);
+          block_.clear();
+        }
+      }
+      if ((published & kFinished) != 0) break;
+      const auto changed = [&] { return published_.load(std::memory_order_acquire) != published; };
+      if (!spin_until(changed)) published_.wait(published, std::memory_order_acquire);
+    }
+    file_->write(block_);
+  } catch (...) {
+    error_ = std::current_exception();
+  }
+  done_.store(true, std::memory_order_release);  // the last touch of *this
+}
+
+void TrajectoryCsvStream::stop_writer() {
+  if (!writer_running_) return;
+  published_.store(trajectory_.samples.size() | kFinished, std::memory_order_release);
+  published_.notify_one();
+  const auto done = [&] { return done_.load(std::memory_order_acquire); };
+  while (!spin_until(done)) std::this_thread::sleep_for(std::chrono::microseconds(100));
+  writer_running_ = false;
+}
+
+void TrajectoryCsvStream::finish() {
+  if (!file_) throw std::logic_error("TrajectoryCsvStream::finish() called twice");
+  if (writer_running_) {
+    stop_writer();
+  } else {
+    published_.store(trajectory_.samples.size() | kFinished);
+    write_published();
+  }
+  trajectory_.samples.set_pinned(false);
+  if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
+  std::exchange(file_, nullptr)->commit();
 }
 
 void write_file_atomically(const std::string& path, const std::string& text) {

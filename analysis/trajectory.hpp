@@ -2,9 +2,12 @@
 // The record of one closed-loop run, one row per sample time t_k = k·T (the state measured at
 // t_k, the input computed there and held until t_{k+1}), and how it is written to disk.
 #include <Eigen/Core>
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
+#include <exception>
 #include <iterator>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -73,8 +76,29 @@ class TrajectorySamples {
   // Room for `count` samples with vectors of these sizes: appending them allocates nothing more.
   // Throws std::invalid_argument if samples of other sizes are already stored.
   void reserve(std::size_t count, Eigen::Index states, Eigen::Index inputs, Eigen::Index tendons);
-  // Throws std::invalid_argument if a vector's size is not the trajectory's.
+  // Throws std::invalid_argument if a vector's size is not the trajectory's, and std::length_error
+  // if the samples are pinned and full.
   void push_back(const TrajectorySample& sample);
+  // Pinned, the blocks never move: a push_back that would need more room than reserve() gave
+  // throws instead. A TrajectoryCsvStream pins its trajectory while it reads the samples already
+  // stored as the run appends more (appending within the room writes only the new elements and
+  // the vectors' ends, which operator[] does not read).
+  void set_pinned(bool pinned) { pinned_ = pinned; }
+
+  // Reads stored samples through the blocks' addresses, without reading this object again: what
+  // a TrajectoryCsvStream's writer uses while the loop appends (push_back writes the vectors'
+  // ends, and a reader of this object would share their cache line). Valid while pinned.
+  class BlockView {
+   public:
+    TrajectorySampleView operator[](std::size_t k) const;
+
+   private:
+    friend class TrajectorySamples;
+    const TrajectoryScalars* scalars_ = nullptr;
+    const double* vectors_ = nullptr;
+    Eigen::Index states_ = 0, inputs_ = 0, tendons_ = 0;
+  };
+  BlockView blocks() const;
 
   std::size_t size() const { return scalars_.size(); }
   bool empty() const { return scalars_.empty(); }
@@ -89,6 +113,7 @@ class TrajectorySamples {
 
   std::vector<TrajectoryScalars> scalars_;
   bool sized_ = false;
+  bool pinned_ = false;
   Eigen::Index states_ = 0, inputs_ = 0, tendons_ = 0;
   std::vector<double> vectors_;  // per sample: x, u, l, tension
 };
@@ -106,6 +131,50 @@ struct Trajectory {
   // 64 KiB rather than built whole: a 1 s run's CSV is 0.5 MB, and a buffer that size costs its
   // page faults and cache misses on top of the formatting (issue 4).
   void write_csv(const std::string& path) const;
+};
+
+// Writes a trajectory's CSV (Trajectory::write_csv, the same bytes) while the run is still adding
+// samples to it: a second thread formats the samples published so far, so that the formatting (a
+// third of a 1 s bilinear run's instructions, issue 4) overlaps the sample loop instead of
+// following it. Where the process may run on one CPU only, nothing is started and finish() writes
+// the whole file. Not copyable; one thread publishes and finishes.
+class TrajectoryCsvStream {
+ public:
+  // Opens `path`'s temporary file (std::runtime_error naming `path` if it cannot) and pins the
+  // trajectory's samples (TrajectorySamples::set_pinned), which must have room for every sample
+  // the run will add and must not be touched but by push_back until finish() or destruction.
+  TrajectoryCsvStream(Trajectory& trajectory, const std::string& path);
+  // Without finish(): stops the writer, removes the temporary file, unpins the samples.
+  ~TrajectoryCsvStream();
+  TrajectoryCsvStream(const TrajectoryCsvStream&) = delete;
+  TrajectoryCsvStream& operator=(const TrajectoryCsvStream&) = delete;
+
+  // The samples [0, count) are stored and final.
+  void publish(std::size_t count);
+  // Whether a second thread writes (not on one CPU, or if it could not be started).
+  bool in_background() const { return in_background_; }
+  // Every sample is published: waits for the writer and renames the file into place, as
+  // write_file_atomically() does. Rethrows the writer's error (std::runtime_error naming the path).
+  void finish();
+
+ private:
+  class File;
+  void write_published();  // the writer thread
+  void stop_writer();
+
+  Trajectory& trajectory_;  // the loop's: the writer reads blocks_ and certificate_ only
+  TrajectorySamples::BlockView blocks_;
+  bool certificate_ = false;
+  std::unique_ptr<File> file_;
+  std::string block_;
+  std::size_t written_ = 0;         // rows formatted so far; the writer's alone
+  std::size_t last_published_ = 0;  // the loop's alone
+  bool in_background_ = false;
+  bool writer_running_ = false;  // in the background and not stopped yet
+  std::exception_ptr error_;     // the writer's, read once done_
+  // Each on a cache line of its own: the writer polls published_, the loop polls done_.
+  alignas(64) std::atomic<std::size_t> published_{0};  // rows it may read; kFinished: no more
+  alignas(64) std::atomic<bool> done_{false};          // the writer has written its last block
 };
 
 // Writes `text` to `path` through a temporary file in the same directory, renamed to `path`, so a

@@ -16,11 +16,18 @@ CLI11 throws to report the version; benchmarks/README.md, seventh session). With
 OTHER_BUILD_DIR, that build's `sdre` is timed in the same alternation too and reported under
 "baseline", against the same Python medians.
 
-usage: compare_python_loop.py [BUILD_DIR] [--repeats N] [--baseline OTHER_BUILD_DIR]  (make bench-loop)
+Each program is run from --copies fresh copies of its file, in turn (default 4; 1: the build's
+own file). On these machines the same bytes run from two files differed by up to 9 % in wall
+time, steadily, whatever the order (benchmarks/README.md, tenth session): where a file's pages
+sit in memory is a draw, and one file is one draw.
+
+usage: compare_python_loop.py [BUILD_DIR] [--repeats N] [--baseline OTHER_BUILD_DIR] [--copies K]
+       (make bench-loop)
 """
 import argparse
 import json
 import pathlib
+import shutil
 import statistics
 import subprocess
 import tempfile
@@ -31,7 +38,10 @@ p = argparse.ArgumentParser()
 p.add_argument("build", nargs="?", default="build")
 p.add_argument("--repeats", type=int, default=5)
 p.add_argument("--baseline", help="another build directory, timed in the same alternation")
+p.add_argument("--copies", type=int, default=4, help="run each sdre from this many copies in turn")
 a = p.parse_args()
+if a.copies < 1:
+    p.error("--copies: expected 1 or more")
 sdre = str(pathlib.Path(a.build).resolve() / "bin" / "sdre")
 baseline = str(pathlib.Path(a.baseline).resolve() / "bin" / "sdre") if a.baseline else None
 
@@ -43,6 +53,15 @@ with tempfile.TemporaryDirectory() as work:
     (work / "sdre.yaml").write_text(text)
     # The same experiment with the exact zero-order-hold step instead of CVODE.
     (work / "exact.yaml").write_text(text.replace("plant: {model: bilinear,", "plant: {model: bilinear, integrator: exact,"))
+    def copies(program, label):
+        """The program's own file (--copies 1) or that many fresh copies of it."""
+        if a.copies == 1:
+            return [program]
+        (work / "programs").mkdir(exist_ok=True)
+        return [shutil.copy2(program, work / "programs" / f"{label}-{i}") for i in range(a.copies)]
+
+    sdre_files = copies(sdre, "sdre")
+    baseline_files = copies(baseline, "baseline") if baseline else []
     model = subprocess.run([sdre, "model", "--json", str(root / "data/arms/nakayama2015-printed.yaml")],
                            check=True, capture_output=True, text=True).stdout
     (work / "model.json").write_text(model)
@@ -52,8 +71,9 @@ with tempfile.TemporaryDirectory() as work:
         out = subprocess.run(command, check=True, capture_output=True, text=True).stdout
         return time.perf_counter() - start, out
 
-    def sdre_run(name, program=sdre):
-        out = work / f"{name}-{'baseline' if program == baseline else 'sdre'}"
+    def sdre_run(name, repeat, files=sdre_files):
+        out = work / f"{name}-{'baseline' if files is baseline_files else 'sdre'}"
+        program = str(files[repeat % len(files)])
         seconds, _ = timed([program, "run", str(work / f"{name}.yaml"), "--out", str(out),
                             "--force", "--no-report", "--quiet"])
         timing = json.loads((out / "summary.json").read_text())["controllers"][0]["timing"]
@@ -64,11 +84,11 @@ with tempfile.TemporaryDirectory() as work:
     # Python's end to end and its loop alone, per integrator.
     py = {"rk45": [], "exact": []}
     py_loop = {"rk45": [], "exact": []}
-    for _ in range(a.repeats):
+    for repeat in range(a.repeats):
         for name in runs:
-            runs[name].append(sdre_run(name))
+            runs[name].append(sdre_run(name, repeat))
             if baseline:
-                baseline_runs[name].append(sdre_run(name, baseline))
+                baseline_runs[name].append(sdre_run(name, repeat, baseline_files))
         for integrator in py:
             seconds, out = timed(["/usr/bin/python3", str(root / "benchmarks/python_sdre_loop.py"),
                                   str(work / "model.json"), "--integrator", integrator])
@@ -110,6 +130,7 @@ with tempfile.TemporaryDirectory() as work:
 
     result = {
         "repeats": a.repeats,
+        "copies": a.copies,
         "python_scipy_seconds_median": {k: statistics.median(v) for k, v in py.items()},
         "python_loop_seconds_median": {k: statistics.median(v) for k, v in py_loop.items()},
         "largest_joint_gap_rad": {
@@ -118,7 +139,8 @@ with tempfile.TemporaryDirectory() as work:
             "python_rk45_vs_python_exact": largest_gap(python_dq["rk45"], python_dq["exact"]),
         },
         "sdre_version_seconds_median": statistics.median(
-            timed([sdre, "--version"])[0] for _ in range(a.repeats)),
+            timed([str(sdre_files[i % len(sdre_files)]), "--version"])[0]
+            for i in range(a.repeats)),
         "cvode": report("sdre", "rk45"),
         "exact_hold": report("exact", "exact"),
         "exact_hold_vs_python_rk45": report("exact", "rk45"),
@@ -127,7 +149,8 @@ with tempfile.TemporaryDirectory() as work:
         result["baseline"] = {
             "sdre": baseline,
             "sdre_version_seconds_median": statistics.median(
-                timed([baseline, "--version"])[0] for _ in range(a.repeats)),
+                timed([str(baseline_files[i % len(baseline_files)]), "--version"])[0]
+                for i in range(a.repeats)),
             "cvode": report("sdre", "rk45", baseline_runs),
             "exact_hold": report("exact", "exact", baseline_runs),
             "exact_hold_vs_python_rk45": report("exact", "rk45", baseline_runs),

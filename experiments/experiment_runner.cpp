@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cstdio>
 #include <limits>
+#include <optional>
 #include <utility>
 
 #include "analysis/certificate.hpp"
@@ -124,6 +125,8 @@ ControllerRun run_controller(const ExperimentConfig& config, const ExperimentSet
         setup.model, controller_config.Q, controller_config.R, controller_config.backend);
     run.trajectory.has_certificate = true;
   }
+  std::optional<TrajectoryCsvStream> csv;  // formats the samples on another CPU as they come
+  if (!options.csv_path.empty()) csv.emplace(run.trajectory, options.csv_path);
   Eigen::VectorXd xdot_plant(n);
   // Reused from sample to sample: after its first sample the loop allocates nothing (but in
   // CVODE's difference-quotient Jacobian, and in the certificate's evaluators when it is on).
@@ -180,6 +183,7 @@ ControllerRun run_controller(const ExperimentConfig& config, const ExperimentSet
       }
     }
     run.trajectory.samples.push_back(sample);
+    if (csv) csv->publish(run.trajectory.samples.size());
     run.timing.record_s += seconds_since(phase);
 
     if (options.check) {
@@ -227,6 +231,10 @@ ControllerRun run_controller(const ExperimentConfig& config, const ExperimentSet
   run.integrator = integrator.statistics();
   run.metrics = compute_run_metrics(run.trajectory, s.settling_band);
   run.solver = compute_solver_statistics(run.trajectory);
+  if (csv) {
+    csv->finish();
+    run.csv_written = true;
+  }
   return run;
 }
 

@@ -48,6 +48,7 @@ struct ControllerRun {
   OdeStatistics integrator;
   LoopTiming timing;
   std::string first_fallback;  // the words of the first failed solve, if any
+  bool csv_written = false;    // RunOptions::csv_path holds the trajectory's CSV
 };
 
 struct RunOptions {
@@ -57,6 +58,9 @@ struct RunOptions {
   // Called with each recorded sample; a non-empty answer ends the run there as failed with that
   // reason (a tuning study abandons a diverging run instead of integrating it to the end).
   std::function<std::string(const TrajectorySample&)> check;
+  // If set, the trajectory's CSV is written there as the run goes (TrajectoryCsvStream), whatever
+  // the run's end; its folder must exist. A CSV that cannot be written throws std::runtime_error.
+  std::string csv_path;
 };
 
 ControllerRun run_controller(const ExperimentConfig& config, const ExperimentSetup& setup,

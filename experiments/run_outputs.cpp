@@ -32,6 +32,12 @@ void prepare_output_directory(const std::string& dir, bool force) {
   fs::remove(probe, ec);
 }
 
+std::string trajectory_csv_path(const std::string& dir, const std::string& controller) {
+  const std::filesystem::path sub = std::filesystem::path(dir) / controller;
+  std::filesystem::create_directories(sub);
+  return (sub / "trajectory.csv").string();
+}
+
 namespace {
 nlohmann::json optional_number(const std::optional<double>& v) {
   return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
@@ -100,9 +106,8 @@ nlohmann::json write_run_outputs(const std::string& dir, const ExperimentConfig&
                                  const std::string& reason) {
   namespace fs = std::filesystem;
   for (const ControllerRun& run : runs) {
-    const fs::path sub = fs::path(dir) / run.config.name;
-    fs::create_directories(sub);
-    run.trajectory.write_csv((sub / "trajectory.csv").string());
+    if (run.csv_written) continue;
+    run.trajectory.write_csv(trajectory_csv_path(dir, run.config.name));
   }
   nlohmann::json summary = run_summary(config, runs, status, reason);
   write_file_atomically((fs::path(dir) / "summary.json").string(), summary.dump(2) + "\n");

@@ -17,7 +17,12 @@ void prepare_output_directory(const std::string& dir, bool force);
 nlohmann::json run_summary(const ExperimentConfig& config, const std::vector<ControllerRun>& runs,
                            RunStatus status, const std::string& reason);
 
-// Writes every controller's trajectory and summary.json (atomically); returns the summary.
+// DIR/<controller>/trajectory.csv, its folder created (std::filesystem::filesystem_error if it
+// cannot be).
+std::string trajectory_csv_path(const std::string& dir, const std::string& controller);
+
+// Writes every controller's trajectory that the run did not write already
+// (ControllerRun::csv_written) and summary.json, atomically; returns the summary.
 nlohmann::json write_run_outputs(const std::string& dir, const ExperimentConfig& config,
                                  const std::vector<ControllerRun>& runs, RunStatus status,
                                  const std::string& reason);

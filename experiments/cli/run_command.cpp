@@ -52,6 +52,7 @@ void run(const RunCommandOptions& options) {
   RunStatus status = RunStatus::kComplete;
   std::string reason;
   for (const ControllerConfig& controller : config.controllers) {
+    run_options.csv_path = trajectory_csv_path(options.out, controller.name);
     runs.push_back(run_controller(config, setup, controller, run_options));
     const ControllerRun& last = runs.back();
     if (last.status == RunStatus::kInterrupted) {

@@ -1,11 +1,15 @@
-// analysis/trajectory: Trajectory::write_csv() writes the bytes of csv(), atomically.
+// analysis/trajectory: Trajectory::write_csv() and TrajectoryCsvStream write the bytes of csv(),
+// atomically.
 #include "analysis/trajectory.hpp"
+
+#include <sched.h>
 
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -59,6 +63,86 @@ TEST_CASE("trajectory: write_csv writes csv() byte for byte, in blocks", "[csv]"
       CHECK_FALSE(std::filesystem::exists(path + ".tmp"));
     }
   }
+}
+
+namespace {
+// Keeps the calling thread on the CPU it is on while in scope: a TrajectoryCsvStream made then sees
+// one CPU and writes everything in finish(), without a second thread.
+class OnOneCpu {
+ public:
+  OnOneCpu() {
+    sched_getaffinity(0, sizeof(saved_), &saved_);
+    cpu_set_t one;
+    CPU_ZERO(&one);
+    CPU_SET(sched_getcpu(), &one);
+    sched_setaffinity(0, sizeof(one), &one);
+  }
+  ~OnOneCpu() { sched_setaffinity(0, sizeof(saved_), &saved_); }
+  OnOneCpu(const OnOneCpu&) = delete;
+  OnOneCpu& operator=(const OnOneCpu&) = delete;
+
+ private:
+  cpu_set_t saved_{};
+};
+}  // namespace
+
+TEST_CASE("trajectory: a CSV stream writes csv() byte for byte as the samples come", "[csv]") {
+  const sdre::test::TempDir dir;
+  for (const bool one_cpu : {false, true}) {
+    for (const bool certificate : {false, true}) {
+      for (const int samples : {0, 1, 3000}) {
+        INFO((one_cpu ? "one CPU, " : "")
+             << "certificate " << certificate << ", " << samples << " samples");
+        std::unique_ptr<OnOneCpu> pinned_thread;
+        if (one_cpu) pinned_thread = std::make_unique<OnOneCpu>();
+        sdre::Trajectory t;
+        t.joints = 2;
+        t.tendons = 6;
+        t.has_certificate = certificate;
+        t.samples.reserve(static_cast<std::size_t>(samples), 4, 6, 6);
+        const std::string path = dir.path("t.csv");
+        std::filesystem::remove(path);
+        sdre::TrajectoryCsvStream stream(t, path);
+        CHECK(stream.in_background() == !one_cpu);  // this machine has two CPUs or more
+        for (int k = 0; k < samples; ++k) {
+          t.samples.push_back(sample(k, certificate));
+          stream.publish(t.samples.size());
+        }
+        CHECK_FALSE(std::filesystem::exists(path));  // only once it is whole
+        stream.finish();
+        CHECK(read(path) == t.csv());
+        CHECK_FALSE(std::filesystem::exists(path + ".tmp"));
+        CHECK_THROWS_AS(stream.finish(), std::logic_error);
+      }
+    }
+  }
+}
+
+TEST_CASE("trajectory: a CSV stream pins the samples, and leaves no file unless finished",
+          "[csv][errors]") {
+  const sdre::test::TempDir dir;
+  const std::string path = dir.path("t.csv");
+  sdre::Trajectory t;
+  t.samples.reserve(2, 4, 6, 6);
+  {
+    sdre::TrajectoryCsvStream stream(t, path);
+    t.samples.push_back(sample(1, false));
+    t.samples.push_back(sample(2, false));
+    stream.publish(2);
+    // A third sample would move the blocks the writer reads.
+    CHECK_THROWS_WITH(t.samples.push_back(sample(3, false)),
+                      Catch::Contains("more samples than reserved while its CSV is being written"));
+    CHECK(t.samples.size() == 2);
+  }  // not finished: as if the run had thrown
+  CHECK_FALSE(std::filesystem::exists(path));
+  CHECK_FALSE(std::filesystem::exists(path + ".tmp"));
+  t.samples.push_back(sample(3, false));  // unpinned again
+  CHECK(t.samples.size() == 3);
+
+  const std::string missing = dir.path("missing/t.csv");
+  CHECK_THROWS_WITH(sdre::TrajectoryCsvStream(t, missing),
+                    Catch::Contains(missing + ": cannot be written (No such file"));
+  t.samples.push_back(sample(4, false));  // a stream that failed to open pins nothing
 }
 
 TEST_CASE("trajectory: write_csv into a folder that does not exist names the path",

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -168,13 +169,17 @@ TEST_CASE("runner: certificate columns — V̇ of the plant and xᵀΔXx of the 
       CHECK(run.trajectory.samples.back().lyapunov < run.trajectory.samples.front().lyapunov);
     }
   }
-  const std::string csv = [&] {
-    const auto config =
-        sdre::load_experiment_file(dir.write("e.yaml", experiment_text("bilinear", "0.01")));
-    const auto setup = sdre::make_experiment_setup(config);
-    return sdre::run_controller(config, setup, config.controllers[0], options).trajectory.csv();
-  }();
+  // RunOptions::csv_path: the CSV written as the run goes is the run's csv(), columns and all.
+  options.csv_path = dir.path("streamed.csv");
+  const auto config =
+      sdre::load_experiment_file(dir.write("e.yaml", experiment_text("bilinear", "0.01")));
+  const auto setup = sdre::make_experiment_setup(config);
+  const auto run = sdre::run_controller(config, setup, config.controllers[0], options);
+  CHECK(run.csv_written);
+  const std::string csv = run.trajectory.csv();
   CHECK_THAT(csv.substr(0, csv.find('\n')), Catch::EndsWith(",Vdot,xDx,lambda_max"));
+  std::ifstream streamed(options.csv_path, std::ios::binary);
+  CHECK(std::string(std::istreambuf_iterator<char>(streamed), {}) == csv);
 }
 
 TEST_CASE("runner: after the first sample the loop allocates nothing (no certificate)",
@@ -199,6 +204,7 @@ TEST_CASE("runner: after the first sample the loop allocates nothing (no certifi
       std::unique_ptr<sdre::test::AllocationCounter> counter;
       long samples = 0, allocations = -1;
       sdre::RunOptions options;
+      options.csv_path = dir.path("trajectory.csv");  // the loop's side of the CSV stream, too
       options.check = [&](const sdre::TrajectorySample&) {
         if (++samples == 2) counter = std::make_unique<sdre::test::AllocationCounter>();
         if (samples == 101) allocations = counter->count();
