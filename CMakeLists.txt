@@ -62,6 +62,9 @@ add_library(LibYAML::LibYAML UNKNOWN IMPORTED)
 set_target_properties(LibYAML::LibYAML PROPERTIES IMPORTED_LOCATION ${LIBYAML_LIBRARY}
                                                   INTERFACE_INCLUDE_DIRECTORIES ${LIBYAML_INCLUDE_DIR})
 include(cmake/sdreLinkDeps.cmake)  # sdre_run_deps, sdre_yaml, sdre_slicot: static or shared
+# sdre_static_program, sdre_static_program_link, sdre_link_order: before the libraries, whose
+# code sdre_link_order compiles a section per function.
+include(cmake/sdreStaticProgram.cmake)
 
 # Debian's matplotlib/numpy import only under the system interpreter, not the one on PATH.
 set(SDRE_SYSTEM_PYTHON /usr/bin/python3 CACHE FILEPATH "Python with Debian's numpy, scipy, matplotlib")
@@ -84,6 +87,9 @@ function(sdre_folder_library name folder)
                                             $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/generated>)
   # BUILD_INTERFACE: the warning flags are ours, not a dependency of the installed libraries.
   target_link_libraries(${name} PRIVATE $<BUILD_INTERFACE:sdre_warnings>)
+  if(sdre_link_order)
+    target_compile_options(${name} PRIVATE -ffunction-sections)
+  endif()
 endfunction()
 
 sdre_folder_library(sdre_solvers solvers)
@@ -148,7 +154,6 @@ add_library(sdre::sdre ALIAS sdre)
 # --- The programs (experiments/cli/program.hpp) ------------------------------------------------
 # bin/sdre is the static program where SDRE_STATIC_PROGRAM is on, and then hands the commands that
 # need a plugin over to the full program, lib/sdre/sdre-full; otherwise bin/sdre is the full one.
-include(cmake/sdreStaticProgram.cmake)  # sdre_static_program, sdre_static_program_link
 function(sdre_program target kind)
   add_executable(${target} experiments/cli/main.cpp experiments/cli/${kind}_program.cpp)
   target_link_libraries(${target} PRIVATE sdre_experiments sdre_warnings)
@@ -156,6 +161,10 @@ endfunction()
 if(sdre_static_program)
   sdre_program(sdre_cli static)
   target_link_libraries(sdre_cli PRIVATE sdre_static_program_link)
+  if(sdre_link_order)
+    target_compile_options(sdre_cli PRIVATE -ffunction-sections)
+    set_property(TARGET sdre_cli APPEND PROPERTY LINK_DEPENDS ${sdre_link_order_file})
+  endif()
   sdre_program(sdre_full full)
   set_target_properties(sdre_full PROPERTIES OUTPUT_NAME sdre-full
                                              RUNTIME_OUTPUT_DIRECTORY ${SDRE_PLUGIN_BUILD_DIR})

@@ -53,3 +53,38 @@ if(sdre_static_program)
     LINKER:-u,pthread_cond_destroy,-u,pthread_cond_wait,-u,pthread_cond_broadcast
     LINKER:-u,strtoflt128)
 endif()
+
+# SDRE_LINK_ORDER (AUTO, ON or OFF): the static program linked by lld with the functions that
+# typical runs execute placed together at the front of its code (cmake/sdre-link-order.txt, made
+# by scripts/make-link-order), and sdre's own code compiled a section per function so that only
+# those move. Without it a 1 s `sdre run` touches nearly every 64 KiB of the program's 4.5 MiB of
+# code, each a page fault: about 0.65 ms of its 7 ms here (benchmarks/README.md, tenth session).
+# AUTO, the default: on with the static program where `-fuse-ld=lld` links (Debian's lld).
+# Defines sdre_link_order, the decision.
+set(SDRE_LINK_ORDER AUTO CACHE STRING
+    "The static sdre linked by lld in the order of cmake/sdre-link-order.txt: AUTO, ON or OFF")
+set_property(CACHE SDRE_LINK_ORDER PROPERTY STRINGS AUTO ON OFF)
+string(TOUPPER "${SDRE_LINK_ORDER}" sdre_link_order_choice)
+if(NOT sdre_link_order_choice MATCHES "^(AUTO|ON|OFF)$")
+  message(FATAL_ERROR "SDRE_LINK_ORDER is '${SDRE_LINK_ORDER}': expected AUTO, ON or OFF")
+endif()
+set(sdre_link_order OFF)
+set(sdre_link_order_file ${CMAKE_SOURCE_DIR}/cmake/sdre-link-order.txt)
+if(sdre_static_program AND NOT sdre_link_order_choice STREQUAL "OFF")
+  set(CMAKE_REQUIRED_LINK_OPTIONS -fuse-ld=lld)
+  check_cxx_source_compiles("int main() { return 0; }" SDRE_LLD_LINKS)
+  unset(CMAKE_REQUIRED_LINK_OPTIONS)
+  if(SDRE_LLD_LINKS)
+    set(sdre_link_order ON)
+  elseif(sdre_link_order_choice STREQUAL "ON")
+    message(FATAL_ERROR "SDRE_LINK_ORDER=ON: -fuse-ld=lld does not link here (Debian's lld)")
+  endif()
+elseif(sdre_link_order_choice STREQUAL "ON")
+  message(FATAL_ERROR "SDRE_LINK_ORDER=ON needs the static program (SDRE_STATIC_PROGRAM)")
+endif()
+if(sdre_link_order)
+  message(STATUS "sdre: bin/sdre is linked by lld in the order of cmake/sdre-link-order.txt (SDRE_LINK_ORDER)")
+  # A listed function that no longer exists is no error: the list is a profile, not a spec.
+  target_link_options(sdre_static_program_link INTERFACE -fuse-ld=lld
+    LINKER:--symbol-ordering-file=${sdre_link_order_file} LINKER:--no-warn-symbol-ordering)
+endif()
