@@ -8,13 +8,19 @@
 #   sdre_static_program_link   the link options of the static program
 include(CheckCXXSourceCompiles)
 
-set(SDRE_STATIC_PROGRAM AUTO CACHE STRING
-    "bin/sdre linked -static, plugin commands in lib/sdre/sdre-full: AUTO, ON or OFF")
-set_property(CACHE SDRE_STATIC_PROGRAM PROPERTY STRINGS AUTO ON OFF)
-string(TOUPPER "${SDRE_STATIC_PROGRAM}" sdre_static_program_choice)
-if(NOT sdre_static_program_choice MATCHES "^(AUTO|ON|OFF)$")
-  message(FATAL_ERROR "SDRE_STATIC_PROGRAM is '${SDRE_STATIC_PROGRAM}': expected AUTO, ON or OFF")
-endif()
+# A cache option NAME of AUTO (the default), ON or OFF; sets `out` to the choice in capitals.
+function(sdre_auto_option name doc out)
+  set(${name} AUTO CACHE STRING "${doc}: AUTO, ON or OFF")
+  set_property(CACHE ${name} PROPERTY STRINGS AUTO ON OFF)
+  string(TOUPPER "${${name}}" choice)
+  if(NOT choice MATCHES "^(AUTO|ON|OFF)$")
+    message(FATAL_ERROR "${name} is '${${name}}': expected AUTO, ON or OFF")
+  endif()
+  set(${out} ${choice} PARENT_SCOPE)
+endfunction()
+
+sdre_auto_option(SDRE_STATIC_PROGRAM
+  "bin/sdre linked -static, plugin commands in lib/sdre/sdre-full" sdre_static_program_choice)
 
 set(sdre_static_program_possible OFF)
 if(SDRE_STATIC_DEPS AND NOT SDRE_SANITIZE AND NOT SDRE_FUZZ)
@@ -61,13 +67,8 @@ endif()
 # code, each a page fault: about 0.65 ms of its 7 ms here (benchmarks/README.md, tenth session).
 # AUTO, the default: on with the static program where `-fuse-ld=lld` links (Debian's lld).
 # Defines sdre_link_order, the decision.
-set(SDRE_LINK_ORDER AUTO CACHE STRING
-    "The static sdre linked by lld in the order of cmake/sdre-link-order.txt: AUTO, ON or OFF")
-set_property(CACHE SDRE_LINK_ORDER PROPERTY STRINGS AUTO ON OFF)
-string(TOUPPER "${SDRE_LINK_ORDER}" sdre_link_order_choice)
-if(NOT sdre_link_order_choice MATCHES "^(AUTO|ON|OFF)$")
-  message(FATAL_ERROR "SDRE_LINK_ORDER is '${SDRE_LINK_ORDER}': expected AUTO, ON or OFF")
-endif()
+sdre_auto_option(SDRE_LINK_ORDER
+  "The static sdre linked by lld in the order of cmake/sdre-link-order.txt" sdre_link_order_choice)
 set(sdre_link_order OFF)
 set(sdre_link_order_file ${CMAKE_SOURCE_DIR}/cmake/sdre-link-order.txt)
 if(sdre_static_program AND NOT sdre_link_order_choice STREQUAL "OFF")
