@@ -1,6 +1,7 @@
 #include "core/operating_point.hpp"
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -57,8 +58,14 @@ OperatingPoint solve_operating_point(const ArmModel& arm, const OperatingPointSp
       op.elongation[i] = arm.nst().elongation_for_tension(op.tension[i]);
     }
   } else {
+    // Tendons of one stiffness (the usual case: every one) share its elongation, and the search
+    // (a 2,000-cell scan of the NST's slope) is a tenth of a 1 s run's start-up: once a value.
     for (int i = 0; i < m; ++i) {
-      op.elongation[i] = arm.nst().elongation_for_stiffness(spec.stiffness[i]);
+      const int same = static_cast<int>(
+          std::find(spec.stiffness.data(), spec.stiffness.data() + i, spec.stiffness[i]) -
+          spec.stiffness.data());
+      op.elongation[i] =
+          same < i ? op.elongation[same] : arm.nst().elongation_for_stiffness(spec.stiffness[i]);
     }
   }
   op.tension.resize(m);
