@@ -26,6 +26,8 @@ void start_program(int /*argc*/, char** argv) {
   }
 }
 
+void end_program_after_success() {}
+
 void need_plugins(const std::string& /*needed_for*/) {}
 
 }  // namespace sdre::cli

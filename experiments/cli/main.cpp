@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
     } catch (const CLI::ParseError& e) {
       return app.exit(e);
     }
+    sdre::cli::end_program_after_success();
   } catch (const std::invalid_argument& e) {
     std::cerr << "sdre: error: " << e.what() << "\n";
     return 2;

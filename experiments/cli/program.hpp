@@ -35,6 +35,13 @@ inline constexpr const char* kHandoverVariable = "SDRE_HANDED_OVER_BY";
 // program checks a handover's identity, and throws PluginError if it is another build's.
 void start_program(int argc, char** argv);
 
+// After a command that succeeded, its output written and closed. The static program flushes the
+// standard streams and ends the process there, without running the destructors and exit handlers
+// (the command line, the runs' memory, the C++ and Fortran run-times' clean-up): 0.23 ms of a 6 ms
+// `sdre run` here (benchmarks/README.md, tenth session), and nothing they do outlives the process.
+// The full program returns, so that the sanitizers' leak check (at exit) still sees everything.
+void end_program_after_success();
+
 // `needed_for` in words ("the ipopt-lmi backend of controller LMI"). In the static program:
 // does not return, or throws PluginError naming every place sdre-full was looked for. In the
 // full program: does nothing.

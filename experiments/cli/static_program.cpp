@@ -6,6 +6,7 @@
 
 #include <cerrno>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -61,6 +62,12 @@ void keep_heap_on_huge_pages() {
 void start_program(int /*argc*/, char** argv) {
   g_argv = argv;
   keep_heap_on_huge_pages();
+}
+
+void end_program_after_success() {
+  std::cout.flush();  // through to C's stdout (synchronised with stdio), which fflush writes
+  std::fflush(nullptr);
+  std::_Exit(0);
 }
 
 void need_plugins(const std::string& needed_for) {
