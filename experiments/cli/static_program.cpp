@@ -1,5 +1,6 @@
 // The static program of experiments/cli/program.hpp: hands a command that needs a plugin over to
 // the full program.
+#include <link.h>
 #include <malloc.h>
 #include <sys/mman.h>
 #include <unistd.h>
@@ -17,9 +18,19 @@
 #include "experiments/cli/program.hpp"
 #include "solvers/plugin.hpp"
 
+// Empty, and placed by the link order just after the code that typical runs execute: its
+// address is where that code ends (map_hot_pages).
+extern "C" __attribute__((noinline, used)) void sdre_hot_code_end() { asm volatile(""); }
+
 namespace sdre {
 namespace cli {
 namespace {
+
+#ifdef SDRE_LINK_ORDERED
+constexpr bool kLinkOrdered = true;
+#else
+constexpr bool kLinkOrdered = false;
+#endif
 
 char** g_argv = nullptr;
 void* g_heap_pad = nullptr;  // keep_heap_on_huge_pages()
@@ -56,6 +67,53 @@ void keep_heap_on_huge_pages() {
   if (g_heap_pad == nullptr || static_cast<char*>(sbrk(0)) < boundary + kAdvised) return;
   madvise(boundary, kAdvised, MADV_HUGEPAGE);
 }
+
+// Maps the hot code and the writable data before they are first touched, one system call for
+// each: cheaper here than faulting them in page by page, 0.2-0.3 ms of a 6 ms `sdre run`
+// (benchmarks/README.md, tenth session). The hot code is what the link order
+// (cmake/sdre-link-order.txt) put at the front of the program's code, up to sdre_hot_code_end,
+// which scripts/make-link-order lists last. Without the link order that function lies anywhere,
+// and only the writable data is mapped. MADV_POPULATE_* is Linux 5.14's; on an older kernel the
+// calls fail and nothing changes.
+void advise(std::uintptr_t begin, std::uintptr_t end, int advice) {
+  // NOLINTNEXTLINE(performance-no-int-to-ptr): the program headers give addresses as integers
+  madvise(reinterpret_cast<void*>(begin), end - begin, advice);
+}
+
+int map_hot_pages(dl_phdr_info* info, std::size_t /*size*/, void* /*data*/) {
+  constexpr int kPopulateRead = 22;   // MADV_POPULATE_READ and MADV_POPULATE_WRITE, which
+  constexpr int kPopulateWrite = 23;  // glibc 2.36's headers do not name yet
+  const auto page = static_cast<std::uintptr_t>(sysconf(_SC_PAGESIZE));
+  const auto hot_end = reinterpret_cast<std::uintptr_t>(&sdre_hot_code_end);
+  std::uintptr_t relro_begin = 0, relro_end = 0;  // made read-only before this runs
+  for (int i = 0; i < info->dlpi_phnum; ++i) {
+    const ElfW(Phdr)& segment = info->dlpi_phdr[i];
+    if (segment.p_type == PT_GNU_RELRO) {
+      relro_begin = info->dlpi_addr + segment.p_vaddr;
+      relro_end = relro_begin + segment.p_memsz;
+    }
+  }
+  for (int i = 0; i < info->dlpi_phnum; ++i) {
+    const ElfW(Phdr)& segment = info->dlpi_phdr[i];
+    if (segment.p_type != PT_LOAD) continue;
+    const std::uintptr_t begin = (info->dlpi_addr + segment.p_vaddr) & ~(page - 1);
+    const std::uintptr_t end = info->dlpi_addr + segment.p_vaddr + segment.p_memsz;
+    if ((segment.p_flags & PF_X) != 0 && kLinkOrdered && begin < hot_end && hot_end < end) {
+      advise(begin, hot_end, kPopulateRead);
+    } else if ((segment.p_flags & PF_W) != 0 && (end <= relro_begin || begin >= relro_end)) {
+      advise(begin, end, kPopulateWrite);
+    }
+  }
+  return 1;  // the program itself is the first object, and a static program has no other
+}
+
+void map_hot_pages_first(int /*argc*/, char** /*argv*/, char** /*envp*/) {
+  dl_iterate_phdr(&map_hot_pages, nullptr);
+}
+
+// Before the static initialisers: most of the faults before main are theirs.
+__attribute__((section(".preinit_array"),
+               used)) void (*const g_map_hot_pages)(int, char**, char**) = &map_hot_pages_first;
 
 }  // namespace
 
