@@ -101,6 +101,12 @@ class AtomicFile {
       throw std::runtime_error(path_ + ": write failed (disk full?)");
     }
   }
+  // Removes the previous file at `path` now rather than in commit() (a reader then sees no file
+  // until the commit). TrajectoryCsvStream's writer does it, off the loop's thread.
+  void remove_previous() {
+    ::unlink(path_.c_str());  // a file only; a missing one is fine
+    previous_removed_ = true;
+  }
   void commit() {
     const bool ok = std::fflush(file_) == 0 && std::ferror(file_) == 0;
     const bool closed = std::fclose(file_) == 0;
@@ -111,7 +117,7 @@ class AtomicFile {
     }
     // The previous file goes first: renaming over it makes ext4 allocate and start writing the
     // new one at once (auto_da_alloc), 0.3 ms for a 0.5 MB CSV here, against 0.03 ms without.
-    ::unlink(path_.c_str());  // a file only; a missing one is fine
+    if (!previous_removed_) ::unlink(path_.c_str());
     std::error_code ec;
     std::filesystem::rename(temporary_, path_, ec);
     if (ec) throw std::runtime_error(path_ + ": cannot be written (" + ec.message() + ")");
@@ -121,6 +127,7 @@ class AtomicFile {
   std::string path_;
   std::string temporary_;
   std::FILE* file_;
+  bool previous_removed_ = false;
 };
 
 constexpr std::size_t kCsvBlock = 64 * 1024;
@@ -290,7 +297,9 @@ TrajectoryCsvStream::TrajectoryCsvStream(Trajectory& trajectory, const std::stri
     CPU_ZERO(&allowed);
     if (sched_getaffinity(getpid(), sizeof(allowed), &allowed) == 0)
       sched_setaffinity(0, sizeof(allowed), &allowed);
-    static_cast<TrajectoryCsvStream*>(stream)->write_published();
+    auto* self = static_cast<TrajectoryCsvStream*>(stream);
+    self->file_->remove_previous();  // 0.1-0.2 ms for a 0.5 MB file, here rather than in the loop
+    self->write_published();
     return nullptr;
   };
   pthread_t thread{};

@@ -15,7 +15,7 @@ void prepare_output_directory(const std::string& dir, bool force) {
     if (!fs::is_directory(dir, ec)) {
       throw std::invalid_argument("--out " + dir + ": exists and is not a directory");
     }
-    if (!fs::is_empty(dir, ec) && !force) {
+    if (!force && !fs::is_empty(dir, ec)) {  // with --force, no need to read the folder
       throw std::invalid_argument(
           "--out " + dir + ": exists and is not empty; pass --force to overwrite its results");
     }

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <memory>
 #include <sstream>
@@ -100,15 +101,20 @@ TEST_CASE("trajectory: a CSV stream writes csv() byte for byte as the samples co
         t.tendons = 6;
         t.has_certificate = certificate;
         t.samples.reserve(static_cast<std::size_t>(samples), 4, 6, 6);
+        // From the second stream on, the last one's file is there to be replaced.
         const std::string path = dir.path("t.csv");
-        std::filesystem::remove(path);
+        const std::string previous = std::filesystem::exists(path) ? read(path) : "";
         sdre::TrajectoryCsvStream stream(t, path);
         CHECK(stream.in_background() == !one_cpu);  // this machine has two CPUs or more
         for (int k = 0; k < samples; ++k) {
           t.samples.push_back(sample(k, certificate));
           stream.publish(t.samples.size());
         }
-        CHECK_FALSE(std::filesystem::exists(path));  // only once it is whole
+        // Until it is whole, the previous file or none (the writer may have removed it; a file
+        // opened before that still reads whole).
+        if (std::ifstream before(path, std::ios::binary); before) {
+          CHECK(std::string(std::istreambuf_iterator<char>(before), {}) == previous);
+        }
         stream.finish();
         CHECK(read(path) == t.csv());
         CHECK_FALSE(std::filesystem::exists(path + ".tmp"));
