@@ -1,5 +1,9 @@
 #include "experiments/run_outputs.hpp"
 
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <stdexcept>
 
@@ -23,13 +27,12 @@ void prepare_output_directory(const std::string& dir, bool force) {
   fs::create_directories(dir, ec);
   if (ec)
     throw std::invalid_argument("--out " + dir + ": cannot be created (" + ec.message() + ")");
-  const fs::path probe = fs::path(dir) / ".sdre-write-test";
-  {
-    std::FILE* f = std::fopen(probe.c_str(), "w");
-    if (f == nullptr) throw std::invalid_argument("--out " + dir + ": is not writable");
-    std::fclose(f);
+  // Permissions and a read-only file system, asked of the kernel in one call rather than by
+  // creating a file and removing it again (three, each a metadata write on ext4).
+  if (::access(dir.c_str(), W_OK) != 0) {
+    throw std::invalid_argument("--out " + dir + ": is not writable (" + std::strerror(errno) +
+                                ")");
   }
-  fs::remove(probe, ec);
 }
 
 std::string trajectory_csv_path(const std::string& dir, const std::string& controller) {
