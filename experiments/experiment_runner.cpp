@@ -134,16 +134,22 @@ ControllerRun run_controller(const ExperimentConfig& config, const ExperimentSet
   TendonState tendons;
   Eigen::VectorXd q(nj), theta(m);
   const auto start = Clock::now();
+  // Each phase is timed from the end of the one before (one clock read a phase, not two: a read
+  // is 25 ns here, and the loop has three phases a sample).
+  auto mark = start;
+  const auto lap = [&mark](double& total) {
+    const auto now = Clock::now();
+    total += std::chrono::duration<double>(now - mark).count();
+    mark = now;
+  };
   for (long k = 0; k <= steps; ++k) {
     const double t = static_cast<double>(k) * s.sample_time;
-    auto phase = Clock::now();
     controller->compute(x, control);
-    run.timing.solve_s += seconds_since(phase);
+    lap(run.timing.solve_s);
     if (control.fallback && run.first_fallback.empty()) {
       run.first_fallback = "t = " + std::to_string(t) + " s: " + control.detail;
     }
 
-    phase = Clock::now();
     static_cast<TrajectoryScalars&>(sample) = TrajectoryScalars{};
     sample.t = t;
     sample.x = x;
@@ -184,7 +190,7 @@ ControllerRun run_controller(const ExperimentConfig& config, const ExperimentSet
     }
     run.trajectory.samples.push_back(sample);
     if (csv) csv->publish(run.trajectory.samples.size());
-    run.timing.record_s += seconds_since(phase);
+    lap(run.timing.record_s);
 
     if (options.check) {
       std::string why = options.check(sample);
@@ -193,6 +199,7 @@ ControllerRun run_controller(const ExperimentConfig& config, const ExperimentSet
         run.reason = std::move(why);
         break;
       }
+      mark = Clock::now();  // the caller's check is none of the loop's phases
     }
     if (k == steps) break;
     if (options.stop != nullptr && options.stop->load()) {
@@ -200,7 +207,6 @@ ControllerRun run_controller(const ExperimentConfig& config, const ExperimentSet
       run.reason = "interrupted at t = " + std::to_string(t) + " s";
       break;
     }
-    phase = Clock::now();
     u_held = control.u;
     std::string failure, detail;
     if (exact) {
@@ -214,7 +220,7 @@ ControllerRun run_controller(const ExperimentConfig& config, const ExperimentSet
         detail = " (reached t = " + std::to_string(advanced.t_reached) + " s): " + advanced.message;
       }
     }
-    run.timing.integrate_s += seconds_since(phase);
+    lap(run.timing.integrate_s);
     if (!failure.empty()) {
       run.status = RunStatus::kFailed;
       run.reason =
