@@ -77,13 +77,14 @@ with tempfile.TemporaryDirectory() as work:
         seconds, _ = timed([program, "run", str(work / f"{name}.yaml"), "--out", str(out),
                             "--force", "--no-report", "--quiet"])
         timing = json.loads((out / "summary.json").read_text())["controllers"][0]["timing"]
-        return seconds, timing["total_s"], timing["per_sample_us"]
+        return seconds, timing["total_s"], timing["per_sample_us"], timing.get("cpu", -1)
 
     runs = {"sdre": [], "exact": []}
     baseline_runs = {"sdre": [], "exact": []}
     # Python's end to end and its loop alone, per integrator.
     py = {"rk45": [], "exact": []}
     py_loop = {"rk45": [], "exact": []}
+    py_cpu = {"rk45": [], "exact": []}  # the CPU each run's loop ended on
     for repeat in range(a.repeats):
         for name in runs:
             runs[name].append(sdre_run(name, repeat))
@@ -94,6 +95,7 @@ with tempfile.TemporaryDirectory() as work:
                                   str(work / "model.json"), "--integrator", integrator])
             py[integrator].append(seconds)
             py_loop[integrator].append(json.loads(out)["seconds"])
+            py_cpu[integrator].append(json.loads(out)["cpu"])
 
     def report(name, python, runs=runs):
         end_to_end = statistics.median(r[0] for r in runs[name])
@@ -105,7 +107,24 @@ with tempfile.TemporaryDirectory() as work:
                 # own timer (no interpreter start, no imports): what the fixed costs hide.
                 "loop_seconds_median": loop,
                 "loop_speedup_of_medians": statistics.median(py_loop[python]) / loop,
-                "per_sample_us_last_run": runs[name][-1][2]}
+                "per_sample_us_last_run": runs[name][-1][2],
+                "by_cpu": by_cpu(name, python, runs)}
+
+    def by_cpu(name, python, runs):
+        """The same medians over the runs whose loop ended on each CPU: the CPUs of these machines
+        are not equally fast (one ran Python's loop 1.6x and sdre's 1.3x slower than the other),
+        and a run lands on either, so the medians above mix the two."""
+        result = {}
+        for cpu in sorted((set(py_cpu[python]) | {r[3] for r in runs[name]}) - {-1}):
+            p = [t for t, c in zip(py[python], py_cpu[python]) if c == cpu]
+            q = [r[0] for r in runs[name] if r[3] == cpu]
+            result[str(cpu)] = {"python_runs": len(p), "sdre_runs": len(q)}
+            if p and q:
+                result[str(cpu)].update({
+                    "python_seconds_median": statistics.median(p),
+                    "sdre_run_seconds_median": statistics.median(q),
+                    "speedup_of_medians": statistics.median(p) / statistics.median(q)})
+        return result
 
     def joint_angles(path):
         """Columns dq_1..dq_N of a CSV with a header line, as rows of floats."""

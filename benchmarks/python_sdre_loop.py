@@ -8,7 +8,8 @@ c = E u, and [x(T); 1] = expm([[M, c], [0, 0]] T) [x(0); 1] (scipy.linalg.expm).
 
 usage: python_sdre_loop.py MODEL.json [--duration 1.0] [--sample-time 0.001] [--integrator rk45|exact]
                            [--trajectory CSV]
-Prints {"seconds": total, "per_sample_us": {"solve": .., "integrate": ..}, "final_dq2": ..}; with
+Prints {"seconds": total, "per_sample_us": {"solve": .., "integrate": ..}, "final_dq2": .., "cpu": ..}
+(the CPU the loop ended on); with
 --trajectory, also writes dq_1..dq_N at every sample to CSV (a run to compare, not to time).
 """
 import argparse
@@ -68,8 +69,12 @@ def main():
         np.savetxt(a.trajectory, np.array(dq), delimiter=",", fmt="%.17g",
                    header=",".join(f"dq_{i + 1}" for i in range(joints)), comments="")
     samples = steps + 1
+    # The CPU the loop ended on (field 39 of /proc/self/stat), as sdre's summary.json gives it.
+    with open("/proc/self/stat") as f:
+        cpu = int(f.read().rsplit(")", 1)[1].split()[36])
     print(json.dumps({"seconds": total, "per_sample_us": {"solve": 1e6 * solve_s / samples,
-                      "integrate": 1e6 * integrate_s / samples}, "final_dq2": float(x[1])}))
+                      "integrate": 1e6 * integrate_s / samples}, "final_dq2": float(x[1]),
+                      "cpu": cpu}))
 
 
 if __name__ == "__main__":

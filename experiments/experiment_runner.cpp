@@ -1,5 +1,7 @@
 #include "experiments/experiment_runner.hpp"
 
+#include <sched.h>
+
 #include <chrono>
 #include <cstdio>
 #include <limits>
@@ -234,6 +236,7 @@ ControllerRun run_controller(const ExperimentConfig& config, const ExperimentSet
   }
   if (options.progress) std::fprintf(stderr, "\r%60s\r", "");
   run.timing.total_s = seconds_since(start);
+  run.timing.cpu = sched_getcpu();
   run.integrator = integrator.statistics();
   run.metrics = compute_run_metrics(run.trajectory, s.settling_band);
   run.solver = compute_solver_statistics(run.trajectory);

@@ -36,6 +36,9 @@ struct LoopTiming {
   double integrate_s = 0.0;  // inside CVODE
   double record_s = 0.0;     // tendon state and the trajectory row
   double total_s = 0.0;
+  // The CPU the loop ended on (sched_getcpu; -1 if unknown). The CPUs of one machine need not be
+  // equally fast: on the machines of issue 4 one ran the same loop 1.3x slower than the other.
+  int cpu = -1;
 };
 
 struct ControllerRun {

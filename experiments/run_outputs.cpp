@@ -91,6 +91,7 @@ nlohmann::json run_summary(const ExperimentConfig& config, const std::vector<Con
           {"root_events", i.root_events}}},
         {"timing",
          {{"total_s", run.timing.total_s},
+          {"cpu", run.timing.cpu},
           {"per_sample_us",
            {{"solve", 1e6 * run.timing.solve_s / samples},
             {"integrate", 1e6 * run.timing.integrate_s / samples},
