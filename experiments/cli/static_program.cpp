@@ -38,9 +38,10 @@ void* g_heap_pad = nullptr;  // keep_heap_on_huge_pages()
 // Puts the heap the run allocates from on a transparent huge page. On the machines of issue 4 a
 // first touch of a 4 KiB page costs about 11 us, and unmapping it at exit as much again; a 1 s
 // `sdre run` touches about 100 heap pages (the trajectory, the CSV buffer, the YAML trees), where
-// one 2 MiB page costs 0.1-0.4 ms (benchmarks/README.md). glibc's malloc is already initialised
-// here (the static start-up allocates), so this only arranges where its next memory comes from,
-// with mallopt() and one allocation:
+// one 2 MiB page costs 0.1-0.4 ms (benchmarks/README.md). It runs before the static initialisers,
+// whose allocations (the locale, CLI11's validators, libgfortran's units) then land on the huge
+// page too: 6 faults fewer, 0.3-0.4 ms (tenth session). It arranges where malloc's memory comes
+// from with mallopt() and one allocation:
 //   - large blocks come from the heap, not from mmap, and the heap is never trimmed;
 //   - the heap grows by enough that it reaches 4 MiB past the next 2 MiB boundary B;
 //   - g_heap_pad, which fills the top of the heap up to just below B, is never freed: it is address
@@ -107,20 +108,18 @@ int map_hot_pages(dl_phdr_info* info, std::size_t /*size*/, void* /*data*/) {
   return 1;  // the program itself is the first object, and a static program has no other
 }
 
-void map_hot_pages_first(int /*argc*/, char** /*argv*/, char** /*envp*/) {
+void prepare_memory(int /*argc*/, char** /*argv*/, char** /*envp*/) {
   dl_iterate_phdr(&map_hot_pages, nullptr);
+  keep_heap_on_huge_pages();
 }
 
 // Before the static initialisers: most of the faults before main are theirs.
 __attribute__((section(".preinit_array"),
-               used)) void (*const g_map_hot_pages)(int, char**, char**) = &map_hot_pages_first;
+               used)) void (*const g_prepare_memory)(int, char**, char**) = &prepare_memory;
 
 }  // namespace
 
-void start_program(int /*argc*/, char** argv) {
-  g_argv = argv;
-  keep_heap_on_huge_pages();
-}
+void start_program(int /*argc*/, char** argv) { g_argv = argv; }
 
 void end_program_after_success() {
   std::cout.flush();  // through to C's stdout (synchronised with stdio), which fflush writes
