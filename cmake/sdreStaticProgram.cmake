@@ -64,7 +64,7 @@ endif()
 # typical runs execute placed together at the front of its code (cmake/sdre-link-order.txt, made
 # by scripts/make-link-order), and sdre's own code compiled a section per function so that only
 # those move. Without it a 1 s `sdre run` touches nearly every 64 KiB of the program's 4.5 MiB of
-# code, each a page fault: about 0.65 ms of its 7 ms here (benchmarks/README.md, tenth session).
+# code, each a page fault: about 1.1 ms of its 7.3 ms here (benchmarks/README.md, tenth session).
 # AUTO, the default: on with the static program where `-fuse-ld=lld` links (Debian's lld).
 # Defines sdre_link_order, the decision.
 sdre_auto_option(SDRE_LINK_ORDER

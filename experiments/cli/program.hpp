@@ -37,7 +37,7 @@ void start_program(int argc, char** argv);
 
 // After a command that succeeded, its output written and closed. The static program flushes the
 // standard streams and ends the process there, without running the destructors and exit handlers
-// (the command line, the runs' memory, the C++ and Fortran run-times' clean-up): 0.23 ms of a 6 ms
+// (the command line, the runs' memory, the C++ and Fortran run-times' clean-up): 0.4 ms of a 6.8 ms
 // `sdre run` here (benchmarks/README.md, tenth session), and nothing they do outlives the process.
 // The full program returns, so that the sanitizers' leak check (at exit) still sees everything.
 void end_program_after_success();

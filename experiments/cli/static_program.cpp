@@ -40,8 +40,8 @@ void* g_heap_pad = nullptr;  // keep_heap_on_huge_pages()
 // `sdre run` touches about 100 heap pages (the trajectory, the CSV buffer, the YAML trees), where
 // one 2 MiB page costs 0.1-0.4 ms (benchmarks/README.md). It runs before the static initialisers,
 // whose allocations (the locale, CLI11's validators, libgfortran's units) then land on the huge
-// page too: 6 faults fewer, 0.3-0.4 ms (tenth session). It arranges where malloc's memory comes
-// from with mallopt() and one allocation:
+// page too: 6 faults fewer (tenth session). It arranges where malloc's memory comes from, with
+// mallopt() and one allocation:
 //   - large blocks come from the heap, not from mmap, and the heap is never trimmed;
 //   - the heap grows by enough that it reaches 4 MiB past the next 2 MiB boundary B;
 //   - g_heap_pad, which fills the top of the heap up to just below B, is never freed: it is address
