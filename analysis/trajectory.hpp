@@ -80,9 +80,8 @@ class TrajectorySamples {
   // if the samples are pinned and full.
   void push_back(const TrajectorySample& sample);
   // Pinned, the blocks never move: a push_back that would need more room than reserve() gave
-  // throws instead. A TrajectoryCsvStream pins its trajectory while it reads the samples already
-  // stored as the run appends more (appending within the room writes only the new elements and
-  // the vectors' ends, which operator[] does not read).
+  // throws instead. A TrajectoryCsvStream pins its trajectory while its writer reads the samples
+  // already stored (through blocks()) as the run appends more.
   void set_pinned(bool pinned) { pinned_ = pinned; }
 
   // Reads stored samples through the blocks' addresses, without reading this object again: what
@@ -137,7 +136,9 @@ struct Trajectory {
 // samples to it: a second thread formats the samples published so far, so that the formatting (a
 // third of a 1 s bilinear run's instructions, issue 4) overlaps the sample loop instead of
 // following it. Where the process may run on one CPU only, nothing is started and finish() writes
-// the whole file. Not copyable; one thread publishes and finishes.
+// the whole file. The writer removes the previous file at `path` when it starts: until finish(),
+// a reader sees that file or none, never part of the new one. Not copyable; one thread publishes
+// and finishes.
 class TrajectoryCsvStream {
  public:
   // Opens `path`'s temporary file (std::runtime_error naming `path` if it cannot) and pins the
@@ -151,10 +152,12 @@ class TrajectoryCsvStream {
 
   // The samples [0, count) are stored and final.
   void publish(std::size_t count);
-  // Whether a second thread writes (not on one CPU, or if it could not be started).
+  // Whether a second thread writes: not where the process may run on one CPU only, nor if the
+  // thread could not be started.
   bool in_background() const { return in_background_; }
-  // Every sample is published: waits for the writer and renames the file into place, as
-  // write_file_atomically() does. Rethrows the writer's error (std::runtime_error naming the path).
+  // Once, when every sample is published: waits for the writer and renames the file into place,
+  // as write_file_atomically() does. Rethrows the writer's error (std::runtime_error naming the
+  // path); a second call throws std::logic_error.
   void finish();
 
  private:
