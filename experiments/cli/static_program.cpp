@@ -1,5 +1,6 @@
-// The static program of experiments/cli/program.hpp: hands a command that needs a plugin over to
-// the full program.
+// The static program of experiments/cli/program.hpp: maps its hot pages and puts its heap on a
+// huge page before the static initialisers run, ends a command that succeeded without its
+// destructors, and hands a command that needs a plugin over to the full program.
 #include <link.h>
 #include <malloc.h>
 #include <sys/mman.h>
