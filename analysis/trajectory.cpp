@@ -132,6 +132,26 @@ class AtomicFile {
 
 constexpr std::size_t kCsvBlock = 64 * 1024;
 
+// A block of CSV text with room for kCsvBlock and more than a row of the longest numbers, so that
+// appending rows until it is full never allocates (the writer thread's must not).
+std::string csv_block(const Trajectory& t) {
+  std::string block = csv_header(t);
+  block.reserve(kCsvBlock + 4 * row_estimate(t));
+  return block;
+}
+
+// Appends the rows [from, to) to `block`, writing it to `file` each time it reaches kCsvBlock.
+void write_rows(AtomicFile& file, std::string& block, const TrajectorySamples::BlockView& samples,
+                std::size_t from, std::size_t to, bool certificate) {
+  for (std::size_t k = from; k < to; ++k) {
+    append_row(block, samples[k], certificate);
+    if (block.size() >= kCsvBlock) {
+      file.write(block);
+      block.clear();
+    }
+  }
+}
+
 void append(std::vector<double>& block, const Eigen::VectorXd& v) {
   block.insert(block.end(), v.data(), v.data() + v.size());
 }
@@ -211,15 +231,8 @@ std::string Trajectory::csv() const {
 
 void Trajectory::write_csv(const std::string& path) const {
   AtomicFile file(path);
-  std::string block = csv_header(*this);
-  block.reserve(kCsvBlock + 2 * row_estimate(*this));
-  for (const TrajectorySampleView& s : samples) {
-    append_row(block, s, has_certificate);
-    if (block.size() >= kCsvBlock) {
-      file.write(block);
-      block.clear();
-    }
-  }
+  std::string block = csv_block(*this);
+  write_rows(file, block, samples.blocks(), 0, samples.size(), has_certificate);
   file.write(block);
   file.commit();
 }
@@ -275,9 +288,7 @@ TrajectoryCsvStream::TrajectoryCsvStream(Trajectory& trajectory, const std::stri
       blocks_(trajectory.samples.blocks()),
       certificate_(trajectory.has_certificate),
       file_(std::make_unique<File>(path)),
-      block_(csv_header(trajectory)) {
-  // Room for a block and more than a row of the longest numbers: the writer never allocates.
-  block_.reserve(kCsvBlock + 4 * row_estimate(trajectory));
+      block_(csv_block(trajectory)) {
   trajectory_.samples.set_pinned(true);
   const int cpu = other_cpu();
   if (cpu < 0) return;  // one CPU: finish() writes it all
@@ -303,7 +314,7 @@ TrajectoryCsvStream::TrajectoryCsvStream(Trajectory& trajectory, const std::stri
     return nullptr;
   };
   pthread_t thread{};
-  in_background_ = writer_running_ = pthread_create(&thread, &attributes, body, this) == 0;
+  in_background_ = pthread_create(&thread, &attributes, body, this) == 0;
   pthread_attr_destroy(&attributes);
 }
 
@@ -323,13 +334,9 @@ void TrajectoryCsvStream::write_published() {
   try {
     for (;;) {
       const std::size_t published = published_.load(std::memory_order_acquire);
-      for (const std::size_t count = published & ~kFinished; written_ < count; ++written_) {
-        append_row(block_, blocks_[written_], certificate_);
-        if (block_.size() >= kCsvBlock) {
-          file_->write(block_);
-          block_.clear();
-        }
-      }
+      const std::size_t count = published & ~kFinished;
+      write_rows(*file_, block_, blocks_, written_, count, certificate_);
+      written_ = count;
       if ((published & kFinished) != 0) break;
       const auto changed = [&] { return published_.load(std::memory_order_acquire) != published; };
       if (!spin_until(changed)) published_.wait(published, std::memory_order_acquire);
@@ -342,17 +349,18 @@ void TrajectoryCsvStream::write_published() {
 }
 
 void TrajectoryCsvStream::stop_writer() {
-  if (!writer_running_) return;
+  // Once done_ is set the writer reads nothing more: a second call (the destructor's after
+  // finish()) has nothing to stop.
+  if (!in_background_ || done_.load(std::memory_order_acquire)) return;
   published_.store(trajectory_.samples.size() | kFinished, std::memory_order_release);
   published_.notify_one();
   const auto done = [&] { return done_.load(std::memory_order_acquire); };
   while (!spin_until(done)) std::this_thread::sleep_for(std::chrono::microseconds(100));
-  writer_running_ = false;
 }
 
 void TrajectoryCsvStream::finish() {
   if (!file_) throw std::logic_error("TrajectoryCsvStream::finish() called twice");
-  if (writer_running_) {
+  if (in_background_) {
     stop_writer();
   } else {
     published_.store(trajectory_.samples.size() | kFinished);

@@ -173,8 +173,7 @@ class TrajectoryCsvStream {
   std::size_t written_ = 0;         // rows formatted so far; the writer's alone
   std::size_t last_published_ = 0;  // the loop's alone
   bool in_background_ = false;
-  bool writer_running_ = false;  // in the background and not stopped yet
-  std::exception_ptr error_;     // the writer's, read once done_
+  std::exception_ptr error_;  // the writer's, read once done_
   // Each on a cache line of its own: the writer polls published_, the loop polls done_.
   alignas(64) std::atomic<std::size_t> published_{0};  // rows it may read; kFinished: no more
   alignas(64) std::atomic<bool> done_{false};          // the writer has written its last block

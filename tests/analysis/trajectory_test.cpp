@@ -11,7 +11,6 @@
 #include <iterator>
 #include <limits>
 #include <memory>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -38,13 +37,6 @@ sdre::TrajectorySample sample(int k, bool certificate) {
   return s;
 }
 
-std::string read(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 }  // namespace
 
 TEST_CASE("trajectory: write_csv writes csv() byte for byte, in blocks", "[csv]") {
@@ -60,7 +52,7 @@ TEST_CASE("trajectory: write_csv writes csv() byte for byte, in blocks", "[csv]"
       const std::string path = dir.path("t.csv");
       t.write_csv(path);
       INFO("certificate " << certificate << ", " << samples << " samples");
-      CHECK(read(path) == t.csv());
+      CHECK(sdre::test::read_file(path) == t.csv());
       CHECK_FALSE(std::filesystem::exists(path + ".tmp"));
     }
   }
@@ -69,6 +61,13 @@ TEST_CASE("trajectory: write_csv writes csv() byte for byte, in blocks", "[csv]"
 namespace {
 // Keeps the calling thread on the CPU it is on while in scope: a TrajectoryCsvStream made then sees
 // one CPU and writes everything in finish(), without a second thread.
+// The CPUs the calling thread may run on.
+int allowed_cpus() {
+  cpu_set_t allowed;
+  CPU_ZERO(&allowed);
+  return sched_getaffinity(0, sizeof(allowed), &allowed) == 0 ? CPU_COUNT(&allowed) : 1;
+}
+
 class OnOneCpu {
  public:
   OnOneCpu() {
@@ -103,9 +102,10 @@ TEST_CASE("trajectory: a CSV stream writes csv() byte for byte as the samples co
         t.samples.reserve(static_cast<std::size_t>(samples), 4, 6, 6);
         // From the second stream on, the last one's file is there to be replaced.
         const std::string path = dir.path("t.csv");
-        const std::string previous = std::filesystem::exists(path) ? read(path) : "";
+        const std::string previous =
+            std::filesystem::exists(path) ? sdre::test::read_file(path) : "";
         sdre::TrajectoryCsvStream stream(t, path);
-        CHECK(stream.in_background() == !one_cpu);  // this machine has two CPUs or more
+        CHECK(stream.in_background() == (allowed_cpus() > 1));
         for (int k = 0; k < samples; ++k) {
           t.samples.push_back(sample(k, certificate));
           stream.publish(t.samples.size());
@@ -116,7 +116,7 @@ TEST_CASE("trajectory: a CSV stream writes csv() byte for byte as the samples co
           CHECK(std::string(std::istreambuf_iterator<char>(before), {}) == previous);
         }
         stream.finish();
-        CHECK(read(path) == t.csv());
+        CHECK(sdre::test::read_file(path) == t.csv());
         CHECK_FALSE(std::filesystem::exists(path + ".tmp"));
         CHECK_THROWS_AS(stream.finish(), std::logic_error);
       }

@@ -4,7 +4,6 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <iterator>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -178,8 +177,7 @@ TEST_CASE("runner: certificate columns — V̇ of the plant and xᵀΔXx of the 
   CHECK(run.csv_written);
   const std::string csv = run.trajectory.csv();
   CHECK_THAT(csv.substr(0, csv.find('\n')), Catch::EndsWith(",Vdot,xDx,lambda_max"));
-  std::ifstream streamed(options.csv_path, std::ios::binary);
-  CHECK(std::string(std::istreambuf_iterator<char>(streamed), {}) == csv);
+  CHECK(sdre::test::read_file(options.csv_path) == csv);
 }
 
 TEST_CASE("runner: after the first sample the loop allocates nothing (no certificate)",

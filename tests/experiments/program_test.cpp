@@ -25,11 +25,6 @@ std::string experiment(const sdre::test::TempDir& dir, const std::string& backen
                        backend + ", Q: 0.001, R: 10}\n");
 }
 
-std::string read_file(const std::string& path) {
-  std::ifstream in(path);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
 }  // namespace
 
 TEST_CASE("programs: sdre run with the ipopt-lmi backend, handed over where bin/sdre is static",
@@ -39,7 +34,7 @@ TEST_CASE("programs: sdre run with the ipopt-lmi backend, handed over where bin/
                                            dir.path("out") + " --no-report --quiet");
   INFO(result.output);
   REQUIRE(result.exit_code == 0);
-  const std::string summary = read_file(dir.path("out/summary.json"));
+  const std::string summary = sdre::test::read_file(dir.path("out/summary.json"));
   CHECK_THAT(summary, Catch::Contains("\"backend\": \"ipopt-lmi\""));
   CHECK_THAT(summary, Catch::Contains("\"fallbacks\": 0"));
 }
