@@ -21,6 +21,7 @@ BilinearModel::BilinearModel(Eigen::MatrixXd a, Eigen::MatrixXd e, std::vector<E
       throw std::invalid_argument("bilinear model: F[" + std::to_string(i) +
                                   "] must have the shape of E");
     }
+    if (!f_[i].isZero(0.0)) dependent_states_.push_back(static_cast<int>(i));
   }
 }
 
@@ -31,10 +32,20 @@ void BilinearModel::state_matrix(const Eigen::Ref<const Eigen::VectorXd>&,
 
 void BilinearModel::input_matrix(const Eigen::Ref<const Eigen::VectorXd>& x,
                                  Eigen::Ref<Eigen::MatrixXd> b) const {
-  b = e_;
-  for (std::size_t i = 0; i < f_.size(); ++i) {
-    const double xi = x[static_cast<Eigen::Index>(i)];
-    if (xi != 0.0) b += xi * f_[i];
+  // Column by column on the raw arrays: at the 4 x 6 of the SDRE loop Eigen's dynamic-size
+  // expressions cost more in dispatch than in arithmetic. Each entry is summed in the order of i,
+  // and a zero F_i adds nothing, so B is what E + Σ x_i F_i gives in any order of evaluation.
+  const Eigen::Index n = e_.rows(), m = e_.cols();
+  for (Eigen::Index c = 0; c < m; ++c) {
+    double* column = b.col(c).data();
+    const double* e = e_.data() + c * n;
+    for (Eigen::Index r = 0; r < n; ++r) column[r] = e[r];
+    for (const int i : dependent_states_) {
+      const double xi = x[i];
+      if (xi == 0.0) continue;
+      const double* f = f_[static_cast<std::size_t>(i)].data() + c * n;
+      for (Eigen::Index r = 0; r < n; ++r) column[r] += xi * f[r];
+    }
   }
 }
 
@@ -53,7 +64,7 @@ void BilinearModel::input_matrix_derivative(const Eigen::Ref<const Eigen::Vector
 
 std::vector<bool> BilinearModel::state_dependence() const {
   std::vector<bool> depends(f_.size());
-  for (std::size_t i = 0; i < f_.size(); ++i) depends[i] = !f_[i].isZero(0.0);
+  for (const int i : dependent_states_) depends[static_cast<std::size_t>(i)] = true;
   return depends;
 }
 

@@ -37,11 +37,15 @@ class BilinearModel final : public SdlrModel {
   const Eigen::MatrixXd& a() const { return a_; }
   const Eigen::MatrixXd& e() const { return e_; }
   const std::vector<Eigen::MatrixXd>& f() const { return f_; }
+  // The states i whose F_i is not zero, in order: the only ones B(x) depends on (for the arms of
+  // eq. 37 some joint angles; Δq_2 alone for the paper's 2-joint arm, where ∂M/∂q_1 = 0).
+  const std::vector<int>& dependent_states() const { return dependent_states_; }
 
  private:
   Eigen::MatrixXd a_;
   Eigen::MatrixXd e_;
   std::vector<Eigen::MatrixXd> f_;
+  std::vector<int> dependent_states_;
 };
 
 // A, E, F of eq. (37) for an arm at an operating point, computed analytically.

@@ -3,7 +3,10 @@
 #include <Eigen/Dense>
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <random>
+#include <vector>
 
+#include "core/plant.hpp"
 #include "tests/support/test_arms.hpp"
 
 using sdre::ArmModel;
@@ -145,6 +148,44 @@ TEST_CASE("bilinear model: B(x), derivatives and state dependence", "[bilinear]"
   CHECK(da.isZero(0.0));
   const std::vector<bool> depends = model.state_dependence();
   CHECK(depends == std::vector<bool>{false, true, false, false});  // X depends on Δq2 only
+}
+
+TEST_CASE("bilinear model: B(x) and the plant's M(u), c(u) are the sums of eq. (37) entry by entry",
+          "[bilinear]") {
+  // A model with F_0 = F_3 = 0 and F_1, F_2 dense (the paper's arm has F_1 alone), against the
+  // sums written out with Eigen expressions; the results of the raw loops must be the same sums.
+  std::mt19937 generator(11);
+  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+  const auto random = [&](int rows, int cols) {
+    return Eigen::MatrixXd(
+        Eigen::MatrixXd::NullaryExpr(rows, cols, [&] { return 100.0 * uniform(generator); }));
+  };
+  const int n = 4, m = 6;
+  const Eigen::MatrixXd a = random(n, n), e = random(n, m);
+  std::vector<Eigen::MatrixXd> f = {Eigen::MatrixXd::Zero(n, m), random(n, m), random(n, m),
+                                    Eigen::MatrixXd::Zero(n, m)};
+  const BilinearModel model(a, e, f);
+  CHECK(model.dependent_states() == std::vector<int>{1, 2});
+  CHECK(model.state_dependence() == std::vector<bool>{false, true, true, false});
+  const sdre::BilinearPlant plant(model);
+  Eigen::MatrixXd b(n, m), hold(n, n);
+  Eigen::VectorXd offset(n);
+  for (int trial = 0; trial < 20; ++trial) {
+    Eigen::Vector4d x = Eigen::Vector4d::NullaryExpr([&] { return uniform(generator); });
+    if (trial % 4 == 0) x[1] = 0.0;  // a zero state adds nothing
+    const Eigen::VectorXd u = Eigen::VectorXd::NullaryExpr(m, [&] { return uniform(generator); });
+    model.input_matrix(x, b);
+    const Eigen::MatrixXd b_sum = e + x[0] * f[0] + x[1] * f[1] + x[2] * f[2] + x[3] * f[3];
+    CHECK((b - b_sum).cwiseAbs().maxCoeff() <= 1e-13 * b_sum.cwiseAbs().maxCoeff());
+    // M = A + [F_1 u, ..., F_n u] and c = E u: A x + B(x) u = M x + c for every x.
+    plant.hold_dynamics(u, hold, offset);
+    Eigen::MatrixXd m_sum = a;
+    for (int i = 0; i < n; ++i) m_sum.col(i) += f[static_cast<std::size_t>(i)] * u;
+    CHECK((hold - m_sum).cwiseAbs().maxCoeff() <= 1e-13 * m_sum.cwiseAbs().maxCoeff());
+    CHECK((offset - e * u).cwiseAbs().maxCoeff() <= 1e-13 * (e * u).cwiseAbs().maxCoeff());
+    const Eigen::VectorXd rhs = a * x + b * u;
+    CHECK((hold * x + offset - rhs).norm() <= 1e-12 * (a.norm() * x.norm() + b.norm() * u.norm()));
+  }
 }
 
 TEST_CASE("bilinear model: the paper's printed A, E and F are reproduced", "[bilinear][paper]") {
