@@ -27,6 +27,7 @@ usage: compare_python_loop.py [BUILD_DIR] [--repeats N] [--baseline OTHER_BUILD_
 import argparse
 import json
 import pathlib
+import random
 import shutil
 import statistics
 import subprocess
@@ -85,17 +86,27 @@ with tempfile.TemporaryDirectory() as work:
     py = {"rk45": [], "exact": []}
     py_loop = {"rk45": [], "exact": []}
     py_cpu = {"rk45": [], "exact": []}  # the CPU each run's loop ended on
+    def python_run(integrator):
+        seconds, out = timed(["/usr/bin/python3", str(root / "benchmarks/python_sdre_loop.py"),
+                              str(work / "model.json"), "--integrator", integrator])
+        py[integrator].append(seconds)
+        py_loop[integrator].append(json.loads(out)["seconds"])
+        py_cpu[integrator].append(json.loads(out)["cpu"])
+
+    # One repeat runs every program once, in an order drawn afresh for each repeat (seeded): here
+    # a process started 30-150 ms after a large one (Python) has exited took up to 1 ms longer to
+    # reach its first instruction, so in a fixed order a program's place decides part of its time
+    # (the same binary in the baseline's place took 13-17 % longer end to end, all of it before
+    # main; benchmarks/README.md, eleventh session). Shuffled, every program has every place.
+    jobs = [lambda repeat, name=name: runs[name].append(sdre_run(name, repeat)) for name in runs]
+    if baseline:
+        jobs += [lambda repeat, name=name: baseline_runs[name].append(
+            sdre_run(name, repeat, baseline_files)) for name in runs]
+    jobs += [lambda repeat, integrator=integrator: python_run(integrator) for integrator in py]
+    order = random.Random(2015)
     for repeat in range(a.repeats):
-        for name in runs:
-            runs[name].append(sdre_run(name, repeat))
-            if baseline:
-                baseline_runs[name].append(sdre_run(name, repeat, baseline_files))
-        for integrator in py:
-            seconds, out = timed(["/usr/bin/python3", str(root / "benchmarks/python_sdre_loop.py"),
-                                  str(work / "model.json"), "--integrator", integrator])
-            py[integrator].append(seconds)
-            py_loop[integrator].append(json.loads(out)["seconds"])
-            py_cpu[integrator].append(json.loads(out)["cpu"])
+        for job in order.sample(jobs, len(jobs)):
+            job(repeat)
 
     def report(name, python, runs=runs):
         end_to_end = statistics.median(r[0] for r in runs[name])
