@@ -109,8 +109,10 @@ ControllerRun run_controller(const ExperimentConfig& config, const ExperimentSet
       plant.switching(x, u_held, g);
     };
   }
-  OdeIntegrator integrator(n, std::move(functions), integrator_settings);
   const bool exact = config.plant.exact_hold && plant.affine_under_hold();
+  // CVODE only where it integrates: the exact hold needs none of it (0.04 ms of a 1 s run).
+  std::optional<OdeIntegrator> integrator;
+  if (!exact) integrator.emplace(n, std::move(functions), integrator_settings);
   HoldPropagator propagator(n);
   Eigen::MatrixXd hold_matrix(n, n);
   Eigen::VectorXd hold_offset(n);
@@ -216,7 +218,7 @@ ControllerRun run_controller(const ExperimentConfig& config, const ExperimentSet
       propagator.advance(hold_matrix, hold_offset, s.sample_time, x);
       if (!x.allFinite()) failure = "the state became non-finite";
     } else {
-      const OdeAdvanceResult advanced = integrator.advance(t, t + s.sample_time, x);
+      const OdeAdvanceResult advanced = integrator->advance(t, t + s.sample_time, x);
       if (!advanced.ok()) {
         failure = "the integrator failed";
         detail = " (reached t = " + std::to_string(advanced.t_reached) + " s): " + advanced.message;
@@ -237,7 +239,7 @@ ControllerRun run_controller(const ExperimentConfig& config, const ExperimentSet
   if (options.progress) std::fprintf(stderr, "\r%60s\r", "");
   run.timing.total_s = seconds_since(start);
   run.timing.cpu = sched_getcpu();
-  run.integrator = integrator.statistics();
+  if (integrator) run.integrator = integrator->statistics();
   run.metrics = compute_run_metrics(run.trajectory, s.settling_band);
   run.solver = compute_solver_statistics(run.trajectory);
   if (csv) {
