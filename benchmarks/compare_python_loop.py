@@ -95,9 +95,9 @@ with tempfile.TemporaryDirectory() as work:
 
     # One repeat runs every program once, in an order drawn afresh for each repeat (seeded): here
     # a process started 30-150 ms after a large one (Python) has exited took up to 1 ms longer to
-    # reach its first instruction, so in a fixed order a program's place decides part of its time
-    # (the same binary in the baseline's place took 13-17 % longer end to end, all of it before
-    # main; benchmarks/README.md, eleventh session). Shuffled, every program has every place.
+    # reach its first code (the exec and the C library's start), so in a fixed order a program's
+    # place decides part of its time (the same binary in the baseline's place took 13-17 % longer
+    # end to end; benchmarks/README.md, eleventh session). Shuffled, every program has every place.
     jobs = [lambda repeat, name=name: runs[name].append(sdre_run(name, repeat)) for name in runs]
     if baseline:
         jobs += [lambda repeat, name=name: baseline_runs[name].append(

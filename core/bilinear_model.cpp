@@ -33,8 +33,8 @@ void BilinearModel::state_matrix(const Eigen::Ref<const Eigen::VectorXd>&,
 void BilinearModel::input_matrix(const Eigen::Ref<const Eigen::VectorXd>& x,
                                  Eigen::Ref<Eigen::MatrixXd> b) const {
   // Column by column on the raw arrays: at the 4 x 6 of the SDRE loop Eigen's dynamic-size
-  // expressions cost more in dispatch than in arithmetic. Each entry is summed in the order of i,
-  // and a zero F_i adds nothing, so B is what E + Σ x_i F_i gives in any order of evaluation.
+  // expressions cost more in dispatch than in arithmetic. Each entry is E + Σ x_i F_i summed in
+  // the order of i, as before; the F_i that are zero are left out (they added exact zeros).
   const Eigen::Index n = e_.rows(), m = e_.cols();
   for (Eigen::Index c = 0; c < m; ++c) {
     double* column = b.col(c).data();
