@@ -32,20 +32,10 @@ void BilinearModel::state_matrix(const Eigen::Ref<const Eigen::VectorXd>&,
 
 void BilinearModel::input_matrix(const Eigen::Ref<const Eigen::VectorXd>& x,
                                  Eigen::Ref<Eigen::MatrixXd> b) const {
-  // Column by column on the raw arrays: at the 4 x 6 of the SDRE loop Eigen's dynamic-size
-  // expressions cost more in dispatch than in arithmetic. Each entry is E + Σ x_i F_i summed in
-  // the order of i, as before; the F_i that are zero are left out (they added exact zeros).
-  const Eigen::Index n = e_.rows(), m = e_.cols();
-  for (Eigen::Index c = 0; c < m; ++c) {
-    double* column = b.col(c).data();
-    const double* e = e_.data() + c * n;
-    for (Eigen::Index r = 0; r < n; ++r) column[r] = e[r];
-    for (const int i : dependent_states_) {
-      const double xi = x[i];
-      if (xi == 0.0) continue;
-      const double* f = f_[static_cast<std::size_t>(i)].data() + c * n;
-      for (Eigen::Index r = 0; r < n; ++r) column[r] += xi * f[r];
-    }
+  b = e_;
+  for (const int i : dependent_states_) {  // the other F_i are zero: they would add exact zeros
+    const double xi = x[i];
+    if (xi != 0.0) b += xi * f_[static_cast<std::size_t>(i)];
   }
 }
 

@@ -3,27 +3,6 @@
 #include <stdexcept>
 
 namespace sdre {
-namespace {
-
-// u = -K x and V = x^T X x, on the raw arrays: at the sizes of an SDRE loop (6 x 4, 4 x 4)
-// Eigen's dynamic-size matrix-vector products cost more in dispatch than in arithmetic.
-void feedback(const Eigen::MatrixXd& k, const Eigen::MatrixXd& x_matrix,
-              const Eigen::Ref<const Eigen::VectorXd>& x, ControlSample& out) {
-  const Eigen::Index m = k.rows(), n = k.cols();
-  out.u.resize(m);
-  out.u.setZero();
-  double lyapunov = 0.0;
-  for (Eigen::Index j = 0; j < n; ++j) {
-    const double xj = x[j];
-    for (Eigen::Index i = 0; i < m; ++i) out.u[i] -= k(i, j) * xj;
-    double row = 0.0;  // (X x)_j
-    for (Eigen::Index i = 0; i < n; ++i) row += x_matrix(j, i) * x[i];
-    lyapunov += xj * row;
-  }
-  out.lyapunov = lyapunov;
-}
-
-}  // namespace
 
 LqrController::LqrController(const SdlrModel& model, const Eigen::MatrixXd& q,
                              const Eigen::MatrixXd& r, const std::string& backend) {
@@ -43,7 +22,9 @@ LqrController::LqrController(const SdlrModel& model, const Eigen::MatrixXd& q,
 }
 
 void LqrController::compute(const Eigen::Ref<const Eigen::VectorXd>& x, ControlSample& out) {
-  feedback(k_, x_, x, out);
+  out.u.noalias() = -k_ * x;
+  xx_.noalias() = x_ * x;
+  out.lyapunov = x.dot(xx_);
   out.solve_seconds = 0.0;
   out.residual = residual_;
   out.iterations = 0;
@@ -91,7 +72,9 @@ void SdreController::compute(const Eigen::Ref<const Eigen::VectorXd>& x, Control
     out.residual = std::numeric_limits<double>::quiet_NaN();
     out.detail = to_string(result_.status) + (result_.detail.empty() ? "" : ": " + result_.detail);
   }
-  feedback(*k_used_, *x_used_, x, out);
+  out.u.noalias() = -(*k_used_) * x;
+  xx_.noalias() = *x_used_ * x;
+  out.lyapunov = x.dot(xx_);
 }
 
 }  // namespace sdre

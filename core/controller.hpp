@@ -63,6 +63,7 @@ class LqrController final : public Controller {
 
  private:
   Eigen::MatrixXd x_, k_;
+  Eigen::VectorXd xx_;  // X x, workspace
   double residual_ = 0.0;
 };
 
@@ -104,6 +105,7 @@ class SdreController final : public Controller {
   Eigen::MatrixXd a_, b_;
   RiccatiResult result_;
   Eigen::MatrixXd x_good_, k_good_;
+  Eigen::VectorXd xx_;  // X x
   bool have_good_ = false;
   const Eigen::MatrixXd* x_used_;
   const Eigen::MatrixXd* k_used_;

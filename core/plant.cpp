@@ -141,20 +141,10 @@ void BilinearPlant::jacobian(const Eigen::Ref<const Eigen::VectorXd>&,
 
 void BilinearPlant::state_jacobian(const Eigen::Ref<const Eigen::VectorXd>& u,
                                    Eigen::Ref<Eigen::MatrixXd> j) const {
-  const Eigen::MatrixXd& a = model_.a();
-  const Eigen::Index n = a.rows(), m = u.size();
-  for (Eigen::Index c = 0; c < n; ++c)  // plain loops: see BilinearModel::input_matrix
-    for (Eigen::Index r = 0; r < n; ++r) j(r, c) = a(r, c);
+  j = model_.a();
   if (linear_) return;
-  // Only the columns of the states B(x) depends on change.
-  for (const int i : model_.dependent_states()) {
-    const double* f = model_.f()[static_cast<std::size_t>(i)].data();
-    double* column = j.col(i).data();
-    for (Eigen::Index k = 0; k < m; ++k) {
-      const double uk = u[k];
-      for (Eigen::Index r = 0; r < n; ++r) column[r] += f[r + k * n] * uk;
-    }
-  }
+  for (const int i : model_.dependent_states())  // the other columns are A's: their F_i are zero
+    j.col(i).noalias() += model_.f()[static_cast<std::size_t>(i)] * u;
 }
 
 }  // namespace sdre
@@ -165,12 +155,7 @@ void BilinearPlant::hold_dynamics(const Eigen::Ref<const Eigen::VectorXd>& u,
                                   Eigen::Ref<Eigen::MatrixXd> m,
                                   Eigen::Ref<Eigen::VectorXd> c) const {
   state_jacobian(u, m);
-  const Eigen::MatrixXd& e = model_.e();
-  c.setZero();
-  for (Eigen::Index k = 0; k < e.cols(); ++k) {
-    const double uk = u[k];
-    for (Eigen::Index r = 0; r < e.rows(); ++r) c[r] += e(r, k) * uk;
-  }
+  c.noalias() = model_.e() * u;
 }
 
 }  // namespace sdre
