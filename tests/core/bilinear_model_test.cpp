@@ -153,7 +153,7 @@ TEST_CASE("bilinear model: B(x), derivatives and state dependence", "[bilinear]"
 TEST_CASE("bilinear model: B(x) and the plant's M(u), c(u) are the sums of eq. (37) entry by entry",
           "[bilinear]") {
   // A model with F_0 = F_3 = 0 and F_1, F_2 dense (the paper's arm has F_1 alone), against the
-  // sums written out with Eigen expressions; the results of the raw loops must be the same sums.
+  // sums written out over every state: leaving out the zero F_i must not change them.
   std::mt19937 generator(11);
   std::uniform_real_distribution<double> uniform(-1.0, 1.0);
   const auto random = [&](int rows, int cols) {
