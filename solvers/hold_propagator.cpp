@@ -1,7 +1,7 @@
 #include "solvers/hold_propagator.hpp"
 
-#include <Eigen/LU>
-#include <array>
+#include <algorithm>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <unsupported/Eigen/MatrixFunctions>
@@ -17,68 +17,69 @@ double norm1(const Matrix& a) {
   return a.cwiseAbs().colwise().sum().maxCoeff();
 }
 
-// Higham (2005), table 2.3: the largest ||B||_1 for which the [m/m] Padé approximant r_m(B) is
-// e^B to double precision, m = 3, 5, 7, 9 (the thresholds of Eigen's MatrixExponential too).
-constexpr std::array<double, 4> kTheta = {1.495585217958292e-2, 2.539398330063230e-1,
-                                          9.504178996162932e-1, 2.097847961257068e0};
-// b_0 .. b_m of p_m(B) = Σ b_j B^j; the denominator is q_m(B) = p_m(-B).
-constexpr std::array<std::array<double, 10>, 4> kPade = {{
-    {120.0, 60.0, 12.0, 1.0},
-    {30240.0, 15120.0, 3360.0, 420.0, 30.0, 1.0},
-    {17297280.0, 8648640.0, 1995840.0, 277200.0, 25200.0, 1512.0, 56.0, 1.0},
-    {17643225600.0, 8821612800.0, 2075673600.0, 302702400.0, 30270240.0, 2162160.0, 110880.0,
-     3960.0, 90.0, 1.0},
-}};
+// The Taylor series of e^B v is summed while ||B||_1 is at most this (the paper's balanced hold
+// matrices: about 0.3, 12 terms); beyond it Eigen's scaling and squaring forms e^B (Padé 13).
+constexpr double kTaylorMaxNorm = 2.0;
+// With ||B||_1 <= 2 the series is below rounding after 2^k / k! < 2^-53 e^-2: 27 terms.
+constexpr int kTaylorMaxTerms = 40;
+// Balancing is redone when the previous interval's D leaves ||B||_1 above this.
+constexpr double kRebalanceNorm = 0.5;
 
-// w ← e^G w for the augmented matrix G, on fixed-size copies for the small state sizes (no
+// w <- e^G w for the augmented matrix G, on fixed-size copies for the small state sizes (no
 // allocation, unrolled products: 5 x 5 for the paper's 4 states).
 //
-// The Padé degree and the number of squarings follow from ||G||_1, so G is first balanced,
-// B = D^-1 G D with D = diag(2^k) (dgebal's scaling loop), where that lowers the norm; then
-// e^G w = D e^B D^-1 w exactly, as D's entries are powers of 2. The paper's G has ||G||_1 ≈ 28 at
-// T = 1 ms (velocity rows 10^4 times the angle rows): Padé 13 and 3 squarings; balanced ≈ 0.3.
-// The balancing starts from the previous interval's D (`scale`): successive hold matrices are
-// alike, and the loop then has little or nothing left to do.
+// The work grows with ||G||_1, so G is first balanced, B = D^-1 G D with D = diag(2^k) (dgebal's
+// scaling loop), where that lowers the norm; then e^G w = D e^B D^-1 w exactly, as D's entries are
+// powers of 2. The paper's G has ||G||_1 ≈ 28 at T = 1 ms (velocity rows 10^4 times the angle
+// rows); balanced ≈ 0.3. Successive hold matrices are alike, so the previous interval's D is kept
+// while it leaves ||B||_1 <= kRebalanceNorm, and the balancing otherwise starts from it.
 //
-// Where ||B||_1 ≤ θ_9 (no squaring), e^B w = q_m(B)^-1 p_m(B) w: with V the even and U the odd
-// terms of p_m, one LU solve of (V - U) with the one right-hand side (V + U) w, and e^B itself is
-// never formed. Otherwise Eigen's scaling and squaring forms e^B.
+// Where ||B||_1 <= kTaylorMaxNorm, e^B v = Σ_k B^k v / k! is summed term by term, each a
+// matrix-vector product (Al-Mohy & Higham 2011's expmv, here without its substeps), and e^B is
+// never formed. The sum stops when what is left is below rounding in every component, relative to
+// s = |v| + |B| |v| (the size of the result's components; a test of the whole vector would leave
+// a small component, e.g. an angle beside the augmented 1, wrong in its last digits). The bound:
+// with θ = ||B||_1, r_i the 1-norm of row i of B and ρ = θ / (k + 1) < 1, the terms after the k-th
+// add at most r_i ||term_k||_1 / ((k + 1)(1 - ρ)) to component i, since each is B times a vector
+// of 1-norm at most ρ^j ||term_k||_1 / (k + 1) (j = 0, 1, ...). A zero row (the augmented one)
+// gets nothing.
 template <int kSize>
 void exponential_times(const Eigen::MatrixXd& g, Eigen::VectorXd& scale, Eigen::VectorXd& w) {
   constexpr int kRows = kSize > 0 ? kSize : Eigen::Dynamic;
   using Matrix = Eigen::Matrix<double, kRows, kRows>;
   using Vector = Eigen::Matrix<double, kRows, 1>;
   Matrix b = scale.cwiseInverse().asDiagonal() * g * scale.asDiagonal();
-  Vector step(g.rows());
-  if (detail::balance_scaling(b, step) && norm1(b) < norm1(g)) {
-    scale.array() *= step.array();
-  } else {  // a NaN, or a similarity that does not lower the norm
-    b = g;
-    scale.setOnes();
+  double norm = norm1(b);
+  if (!(norm <= kRebalanceNorm)) {
+    Vector step(g.rows());
+    if (detail::balance_scaling(b, step) && norm1(b) < norm1(g)) {
+      scale.array() *= step.array();
+    } else {  // a NaN, or a similarity that does not lower the norm
+      b = g;
+      scale.setOnes();
+    }
+    norm = norm1(b);
   }
   Vector v = scale.cwiseInverse().asDiagonal() * w;
-  const double norm = norm1(b);
-  std::size_t degree = 0;
-  while (degree < kTheta.size() && !(norm <= kTheta[degree])) ++degree;
-  if (degree == kTheta.size()) {
+  if (norm <= kTaylorMaxNorm) {
+    constexpr double kUnitRoundoff = 0x1p-53;
+    const Matrix magnitude = b.cwiseAbs();
+    const Vector rows = magnitude.rowwise().sum();                // r_i
+    const Vector size = v.cwiseAbs() + magnitude * v.cwiseAbs();  // s_i
+    double allowance = std::numeric_limits<double>::infinity();   // min s_i / r_i
+    for (Eigen::Index i = 0; i < v.size(); ++i)
+      if (rows(i) > 0.0) allowance = std::min(allowance, size(i) / rows(i));
+    allowance *= kUnitRoundoff;
+    Vector term = v;
+    for (int k = 1; k <= kTaylorMaxTerms; ++k) {
+      term = (b * term / k).eval();  // B^k v / k!
+      v += term;
+      const double rho = norm / (k + 1);
+      if (rho < 1.0 && term.template lpNorm<1>() <= allowance * (k + 1) * (1.0 - rho)) break;
+    }
+  } else {  // also a NaN: e^B of it is NaN, which the caller reports
     const Matrix e = b.exp();
     v = (e * v).eval();
-  } else {
-    const std::array<double, 10>& p = kPade[degree];
-    const std::size_t m = 3 + 2 * degree;
-    const Matrix b2 = b * b;
-    Matrix even = p[2] * b2, odd = p[3] * b2, power = b2;
-    even.diagonal().array() += p[0];
-    odd.diagonal().array() += p[1];
-    for (std::size_t j = 4; j < m; j += 2) {
-      power = (power * b2).eval();
-      even += p[j] * power;
-      odd += p[j + 1] * power;
-    }
-    const Matrix u = b * odd;
-    const Vector numerator = (even + u) * v;
-    const Matrix denominator = even - u;
-    v = denominator.partialPivLu().solve(numerator);
   }
   w = scale.asDiagonal() * v;
 }

@@ -2,9 +2,9 @@
 // Exact propagation of a system that is affine in the state over one hold interval,
 //   x' = M x + c  on [0, T]  ⇒  x(T) = e^{MT} x(0) + (∫₀ᵀ e^{Ms} ds) c,
 // from the exponential of the augmented matrix G = [[M, c], [0, 0]] T: [x(T); 1] = e^G [x(0); 1]
-// (a Padé approximant, Higham 2005, after an exact balancing of G by powers of 2 where that lowers
-// its 1-norm; applied to the vector where no squaring is needed, else Eigen's scaling and
-// squaring). Under a zero-order hold the bilinear and linear plants are exactly of this form on
+// (after an exact balancing of G by powers of 2 where that lowers its 1-norm, the Taylor series
+// applied to the vector, summed to rounding level, where the balanced norm is at most 2; else
+// Eigen's Padé approximant with scaling and squaring). Under a zero-order hold the bilinear and linear plants are exactly of this form on
 // every sample interval (u is constant, so x' = (A + [F_1 u … F_n u]) x + E u), which makes this an
 // exact discretisation of those plants — an alternative to CVODE for them, and an independent check
 // of it. Not for the nonlinear arm.
