@@ -44,18 +44,28 @@ SdreController::SdreController(const SdlrModel& model, const Eigen::MatrixXd& q,
       lqr_(model, q, r, backend),
       a_(model.state_size(), model.state_size()),
       b_(model.state_size(), model.input_size()),
+      x_before_good_(model.state_size(), model.state_size()),
+      warm_(model.state_size(), model.state_size()),
       x_used_(&lqr_.X()),
       k_used_(&lqr_.K()) {}
 
 void SdreController::compute(const Eigen::Ref<const Eigen::VectorXd>& x, ControlSample& out) {
   model_.state_matrix(x, a_);
   model_.input_matrix(x, b_);
-  const Eigen::MatrixXd* warm = settings_.warm_start && have_good_ ? &x_good_ : nullptr;
+  const Eigen::MatrixXd* warm = nullptr;
+  if (settings_.warm_start != WarmStart::kNone && have_good_) warm = &x_good_;
+  if (settings_.warm_start == WarmStart::kExtrapolated && have_two_) {
+    warm_ = 2.0 * x_good_ - x_before_good_;
+    warm = &warm_;
+  }
   solver_->solve({a_, b_, q_, r_}, warm, result_);
   out.solve_seconds = result_.seconds;
   out.iterations = result_.iterations;
   out.status = result_.status;
   if (result_.ok()) {
+    have_two_ = last_solved_;  // x_good_ is then the sample before's
+    if (have_two_) x_before_good_ = x_good_;
+    last_solved_ = true;
     x_good_ = result_.X;
     k_good_ = result_.K;
     have_good_ = true;
@@ -69,6 +79,7 @@ void SdreController::compute(const Eigen::Ref<const Eigen::VectorXd>& x, Control
     x_used_ = hold ? &x_good_ : &lqr_.X();
     k_used_ = hold ? &k_good_ : &lqr_.K();
     out.fallback = true;
+    last_solved_ = have_two_ = false;
     out.residual = std::numeric_limits<double>::quiet_NaN();
     out.detail = to_string(result_.status) + (result_.detail.empty() ? "" : ": " + result_.detail);
   }

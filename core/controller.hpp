@@ -24,6 +24,17 @@ enum class FailurePolicy {
   kLqrGain,       // use the LQR (X, K) of B(0)
 };
 
+// Where each SDRE sample's Riccati solve starts. X(x) moves smoothly along a sampled trajectory,
+// so the line through the last two samples' solutions is off by O(T^2) where the last one alone is
+// off by O(T): on the paper's 1 s run the solves then need fewer corrections (150 samples of 5 or
+// more against 62). A warm start that does not stabilise A - G X0 is refused by the backend, which
+// then solves from scratch (Schur), so neither choice can change what X the solve converges to.
+enum class WarmStart {
+  kNone,          // every sample solved from scratch
+  kPrevious,      // X0 = X(x_{k-1})
+  kExtrapolated,  // X0 = 2 X(x_{k-1}) - X(x_{k-2}) when both solved, else X(x_{k-1})
+};
+
 struct ControlSample {
   Eigen::VectorXd u;           // the input to hold until the next sample
   double lyapunov = 0.0;       // V = xᵀ X x with the X the gain came from
@@ -77,7 +88,7 @@ inline RiccatiSettings sdre_loop_riccati_settings() {
 
 struct SdreControllerSettings {
   FailurePolicy on_failure = FailurePolicy::kHoldLastGain;  // see FailurePolicy
-  bool warm_start = true;  // pass the previous sample's X to the backend
+  WarmStart warm_start = WarmStart::kExtrapolated;
   // The backend's settings. The loop needs X and K only, so the closed-loop eigenvalues (a Schur
   // form per sample) and the rcond estimate of Newton-Kleinman's last Lyapunov system (each about
   // a fifth of a warm solve) are not computed unless asked for; the residual of every sample is.
@@ -101,12 +112,15 @@ class SdreController final : public Controller {
   SdreControllerSettings settings_;
   std::unique_ptr<RiccatiSolver> solver_;
   LqrController lqr_;
-  // Workspace (sized once): A(x), B(x), the solve's result, the last good (X, K).
+  // Workspace (sized once): A(x), B(x), the solve's result, the last good (X, K), the X solved
+  // at the sample before it and the extrapolated warm start.
   Eigen::MatrixXd a_, b_;
   RiccatiResult result_;
-  Eigen::MatrixXd x_good_, k_good_;
+  Eigen::MatrixXd x_good_, k_good_, x_before_good_, warm_;
   Eigen::VectorXd xx_;  // X x
   bool have_good_ = false;
+  bool last_solved_ = false;  // the last sample's solve succeeded (x_good_ is its X)
+  bool have_two_ = false;     // x_good_ and x_before_good_ are of the last two samples
   const Eigen::MatrixXd* x_used_;
   const Eigen::MatrixXd* k_used_;
 };

@@ -28,6 +28,18 @@ std::string to_string(ControllerKind kind) {
   return kind == ControllerKind::kSdre ? "sdre" : "lqr";
 }
 
+std::string to_string(WarmStartName warm_start) {
+  switch (warm_start) {
+    case WarmStartName::kExtrapolated:
+      return "extrapolated";
+    case WarmStartName::kPrevious:
+      return "previous";
+    case WarmStartName::kNone:
+      return "none";
+  }
+  return "?";
+}
+
 namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
@@ -312,7 +324,14 @@ ExperimentConfig parse_experiment_file(const std::string& text, const std::strin
           choice<FailurePolicyName>(*v, {{"hold-last-gain", FailurePolicyName::kHoldLastGain},
                                          {"lqr-gain", FailurePolicyName::kLqrGain}});
     }
-    if (const auto v = c.optional("warm_start")) cc.warm_start = v->as_bool();
+    if (const auto v = c.optional("warm_start")) {
+      // true and false as in files written before the choice had names.
+      cc.warm_start = choice<WarmStartName>(*v, {{"extrapolated", WarmStartName::kExtrapolated},
+                                                 {"previous", WarmStartName::kPrevious},
+                                                 {"none", WarmStartName::kNone},
+                                                 {"true", WarmStartName::kExtrapolated},
+                                                 {"false", WarmStartName::kNone}});
+    }
     config.controllers.push_back(std::move(cc));
   }
 
@@ -331,7 +350,7 @@ ExperimentConfig parse_experiment_file(const std::string& text, const std::strin
          {"R", weight_json(c.R)},
          {"on_failure",
           c.on_failure == FailurePolicyName::kHoldLastGain ? "hold-last-gain" : "lqr-gain"},
-         {"warm_start", c.warm_start}});
+         {"warm_start", to_string(c.warm_start)}});
   }
   const auto& nst = config.arm.parameters.nst;
   config.resolved = {

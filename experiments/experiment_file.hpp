@@ -28,6 +28,10 @@ std::string to_string(ControllerKind kind);
 
 // What an SDRE controller does at a state where the Riccati solve fails.
 enum class FailurePolicyName { kHoldLastGain, kLqrGain };
+// Where an SDRE controller's solves start (core's WarmStart): `warm_start: extrapolated` (the
+// default; also `true`), `previous` or `none` (also `false`).
+enum class WarmStartName { kExtrapolated, kPrevious, kNone };
+std::string to_string(WarmStartName warm_start);
 
 struct ScenarioConfig {
   Eigen::VectorXd q_target;      // q_o [rad]; default the arm file's operating point
@@ -55,7 +59,7 @@ struct ControllerConfig {
   Eigen::MatrixXd Q;
   Eigen::MatrixXd R;
   FailurePolicyName on_failure = FailurePolicyName::kHoldLastGain;
-  bool warm_start = true;  // SDRE: warm-start each solve from the previous sample's X
+  WarmStartName warm_start = WarmStartName::kExtrapolated;
 };
 
 // One axis of the certificate's box: a named state (dq_i, dqdot_i) in the unit its key names

@@ -61,7 +61,9 @@ std::unique_ptr<Controller> make_controller(const ExperimentSetup& setup,
   settings.on_failure = c.on_failure == FailurePolicyName::kHoldLastGain
                             ? FailurePolicy::kHoldLastGain
                             : FailurePolicy::kLqrGain;
-  settings.warm_start = c.warm_start;
+  settings.warm_start = c.warm_start == WarmStartName::kExtrapolated ? WarmStart::kExtrapolated
+                        : c.warm_start == WarmStartName::kPrevious   ? WarmStart::kPrevious
+                                                                     : WarmStart::kNone;
   return std::make_unique<SdreController>(setup.model, c.Q, c.R, c.backend, settings);
 }
 

@@ -863,7 +863,7 @@ std::string best_experiment_yaml(const TuningStudyConfig& s, const ControllerCon
            ",\n     Q: " + yaml_list(c.Q.diagonal()) + ",\n     R: " + yaml_list(c.R.diagonal()) +
            ",\n     on_failure: " +
            (c.on_failure == FailurePolicyName::kHoldLastGain ? "hold-last-gain" : "lqr-gain") +
-           ", warm_start: " + (c.warm_start ? "true" : "false") + "}\n";
+           ", warm_start: " + to_string(c.warm_start) + "}\n";
   };
   std::ostringstream out;
   out << "# Written by `sdre tune " << s.path << "`: the tuned weights and the baseline ("

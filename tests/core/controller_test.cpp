@@ -2,6 +2,8 @@
 
 #include <Eigen/Dense>
 #include <catch2/catch.hpp>
+#include <cmath>
+#include <memory>
 
 #include "core/bilinear_model.hpp"
 #include "tests/support/test_arms.hpp"
@@ -71,6 +73,47 @@ TEST_CASE("controllers: SDRE at the origin is the LQR; u = −R⁻¹BᵀXx (eq. 
   sdre::ControlSample c;
   lqr.compute(x, c);
   CHECK((b.u - 2 * c.u).norm() < 1e-12 * b.u.norm());
+}
+
+TEST_CASE("controllers: every warm start converges to the same X; extrapolation saves corrections",
+          "[controller]") {
+  // States along a smooth path like the paper's run (1 ms apart): the warm start changes where
+  // each Newton-Kleinman solve starts, not the X it converges to (checked against Schur from
+  // scratch at every state).
+  const sdre::BilinearModel model = paper_model();
+  const Eigen::MatrixXd q = 1e-3 * Eigen::MatrixXd::Identity(4, 4);
+  const Eigen::MatrixXd r = 10 * Eigen::MatrixXd::Identity(6, 6);
+  const auto state = [](int k) {
+    const double t = 1e-3 * k;
+    return Eigen::Vector4d(0.1 * std::sin(7 * t), -1.5 * std::exp(-6 * t) * std::cos(9 * t),
+                           0.7 * std::cos(7 * t), 9 * std::exp(-6 * t) * std::sin(9 * t));
+  };
+  std::unique_ptr<sdre::RiccatiSolver> schur = sdre::make_riccati_solver("schur");
+  int corrections[3] = {0, 0, 0};
+  const sdre::WarmStart starts[3] = {sdre::WarmStart::kNone, sdre::WarmStart::kPrevious,
+                                     sdre::WarmStart::kExtrapolated};
+  for (int i = 0; i < 3; ++i) {
+    sdre::SdreControllerSettings settings;
+    settings.warm_start = starts[i];
+    sdre::SdreController controller(model, q, r, "newton-kleinman", settings);
+    double worst = 0.0;
+    for (int k = 0; k < 300; ++k) {
+      const Eigen::Vector4d x = state(k);
+      sdre::ControlSample sample;
+      controller.compute(x, sample);
+      REQUIRE(!sample.fallback);
+      corrections[i] += sample.iterations;
+      const sdre::RiccatiResult reference = schur->solve({model.a(), model.B(x), q, r});
+      REQUIRE(reference.ok());
+      worst = std::max(worst, (controller.X() - reference.X).norm() / reference.X.norm());
+    }
+    INFO("warm start " << i << ": largest relative gap to Schur " << worst);
+    CHECK(worst < 1e-12);
+  }
+  INFO("corrections: none " << corrections[0] << ", previous " << corrections[1]
+                            << ", extrapolated " << corrections[2]);
+  // (Without a warm start the backend solves by Schur, with no Newton corrections.)
+  CHECK(corrections[2] < corrections[1]);
 }
 
 TEST_CASE("controllers: the failure policy where the SDRE has no solution", "[controller]") {

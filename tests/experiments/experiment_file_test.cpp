@@ -54,6 +54,33 @@ TEST_CASE("experiment file: the paper's experiment", "[experiment-file]") {
   CHECK(config.controllers[1].R.isApprox(10 * Eigen::MatrixXd::Identity(6, 6)));
   CHECK(config.resolved["controllers"][1]["backend"] == "schur");
   CHECK(config.resolved["scenario"]["q_initial_deg"][0].get<double>() == Approx(-45));
+  CHECK(config.controllers[0].warm_start == sdre::WarmStartName::kExtrapolated);
+  CHECK(config.resolved["controllers"][0]["warm_start"] == "extrapolated");
+}
+
+TEST_CASE("experiment file: warm_start by name, and the booleans of older files",
+          "[experiment-file]") {
+  const auto warm_start_of = [](const std::string& value) {
+    std::string text = paper_experiment();
+    const std::string arm = "../../data/arms/nakayama2015-printed.yaml";
+    text.replace(text.find(arm), arm.size(),
+                 sdre::test::source_path("data/arms/nakayama2015-printed.yaml"));
+    const std::string key = "R: 10}";
+    text.replace(text.find(key), key.size(), "R: 10, warm_start: " + value + "}");
+    const sdre::test::TempDir dir;
+    const auto config = sdre::load_experiment_file(dir.write("experiment.yaml", text));
+    CHECK(config.resolved["controllers"][0]["warm_start"] ==
+          to_string(config.controllers[0].warm_start));
+    return config.controllers[0].warm_start;
+  };
+  CHECK(warm_start_of("extrapolated") == sdre::WarmStartName::kExtrapolated);
+  CHECK(warm_start_of("previous") == sdre::WarmStartName::kPrevious);
+  CHECK(warm_start_of("none") == sdre::WarmStartName::kNone);
+  CHECK(warm_start_of("true") == sdre::WarmStartName::kExtrapolated);
+  CHECK(warm_start_of("false") == sdre::WarmStartName::kNone);
+  CHECK_THAT(load_error("Q: 0.001, R: 10}", "Q: 0.001, R: 10, warm_start: yesterday}"),
+             Catch::Contains("controllers[0].warm_start") &&
+                 Catch::Contains("'extrapolated', 'previous', 'none'"));
 }
 
 TEST_CASE("experiment file: bad input names the key and the line", "[experiment-file][errors]") {
