@@ -29,15 +29,9 @@ std::string to_string(ControllerKind kind) {
 }
 
 std::string to_string(WarmStartName warm_start) {
-  switch (warm_start) {
-    case WarmStartName::kExtrapolated:
-      return "extrapolated";
-    case WarmStartName::kPrevious:
-      return "previous";
-    case WarmStartName::kNone:
-      return "none";
-  }
-  return "?";
+  return warm_start == WarmStartName::kExtrapolated ? "extrapolated"
+         : warm_start == WarmStartName::kPrevious   ? "previous"
+                                                    : "none";
 }
 
 namespace {
