@@ -18,9 +18,10 @@ double norm1(const Matrix& a) {
 }
 
 // The Taylor series of e^B v is summed while ||B||_1 is at most this (the paper's balanced hold
-// matrices: about 0.3, 12 terms); beyond it Eigen's scaling and squaring forms e^B (Padé 13).
+// matrices: 0.3-0.4, 9 to 11 terms); beyond it Eigen's scaling and squaring forms e^B (Padé 13).
 constexpr double kTaylorMaxNorm = 2.0;
-// With ||B||_1 <= 2 the series is below rounding after 2^k / k! < 2^-53 e^-2: 27 terms.
+// With ||B||_1 <= 2 the series is below rounding normwise after 25 terms (2^k / k! < 2^-53 e^-2);
+// the componentwise test below may ask for more, and this many are then summed.
 constexpr int kTaylorMaxTerms = 40;
 // Balancing is redone when the previous interval's D leaves ||B||_1 above this.
 constexpr double kRebalanceNorm = 0.5;

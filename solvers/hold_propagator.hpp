@@ -4,10 +4,10 @@
 // from the exponential of the augmented matrix G = [[M, c], [0, 0]] T: [x(T); 1] = e^G [x(0); 1]
 // (after an exact balancing of G by powers of 2 where that lowers its 1-norm, the Taylor series
 // applied to the vector, summed to rounding level, where the balanced norm is at most 2; else
-// Eigen's Padé approximant with scaling and squaring). Under a zero-order hold the bilinear and linear plants are exactly of this form on
-// every sample interval (u is constant, so x' = (A + [F_1 u … F_n u]) x + E u), which makes this an
-// exact discretisation of those plants — an alternative to CVODE for them, and an independent check
-// of it. Not for the nonlinear arm.
+// Eigen's Padé approximant with scaling and squaring). Under a zero-order hold the bilinear and
+// linear plants are exactly of this form on every sample interval (u is constant, so
+// x' = (A + [F_1 u … F_n u]) x + E u), which makes this an exact discretisation of those plants —
+// an alternative to CVODE for them, and an independent check of it. Not for the nonlinear arm.
 #include <Eigen/Core>
 
 namespace sdre {
