@@ -1,7 +1,7 @@
 // Cost of one exact hold step (HoldPropagator::advance, the `integrator: exact` plant step) on the
 // hold matrices of the paper's 1 s SDRE run on the bilinear plant: the run's 1,000 held inputs are
 // recorded once, then replayed in order (as in the run, each step's balancing starts from the one
-// before). Also on random 4 x 4 systems at T = 0.1 (||G||_1 of a few units: the other paths).
+// before). Also on random 4 x 4 systems at T = 10 and 100 ms (||G||_1 about 0.3 and 3).
 #include <benchmark/benchmark.h>
 
 #include <Eigen/Core>

@@ -26,9 +26,10 @@ enum class FailurePolicy {
 
 // Where each SDRE sample's Riccati solve starts. X(x) moves smoothly along a sampled trajectory,
 // so the line through the last two samples' solutions is off by O(T^2) where the last one alone is
-// off by O(T): on the paper's 1 s run the solves then need fewer corrections (150 samples of 5 or
-// more against 62). A warm start that does not stabilise A - G X0 is refused by the backend, which
-// then solves from scratch (Schur), so neither choice can change what X the solve converges to.
+// off by O(T): on the paper's 1 s exact-hold run, 62 samples need 5 or more Newton-Kleinman
+// corrections instead of 150. A warm start that does not stabilise A - G X0 is refused by the
+// backend, which then solves from scratch (Schur): the choice changes what a solve costs, not the
+// X it converges to (to the backend's tolerance).
 enum class WarmStart {
   kNone,          // every sample solved from scratch
   kPrevious,      // X0 = X(x_{k-1})

@@ -1,6 +1,7 @@
 #include "core/controller.hpp"
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <memory>
