@@ -1,5 +1,6 @@
 #include "core/controller.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 
 namespace sdre {
@@ -54,7 +55,7 @@ void SdreController::compute(const Eigen::Ref<const Eigen::VectorXd>& x, Control
   model_.input_matrix(x, b_);
   const Eigen::MatrixXd* warm = nullptr;
   if (settings_.warm_start != WarmStart::kNone && have_good_) warm = &x_good_;
-  if (settings_.warm_start == WarmStart::kExtrapolated && have_two_) {
+  if (settings_.warm_start == WarmStart::kExtrapolated && solved_in_a_row_ == 2) {
     warm_ = 2.0 * x_good_ - x_before_good_;
     warm = &warm_;
   }
@@ -63,9 +64,8 @@ void SdreController::compute(const Eigen::Ref<const Eigen::VectorXd>& x, Control
   out.iterations = result_.iterations;
   out.status = result_.status;
   if (result_.ok()) {
-    have_two_ = last_solved_;  // x_good_ is then the sample before's
-    if (have_two_) x_before_good_ = x_good_;
-    last_solved_ = true;
+    if (solved_in_a_row_ > 0) x_before_good_ = x_good_;  // x_good_ is the sample before's
+    solved_in_a_row_ = std::min(solved_in_a_row_ + 1, 2);
     x_good_ = result_.X;
     k_good_ = result_.K;
     have_good_ = true;
@@ -79,7 +79,7 @@ void SdreController::compute(const Eigen::Ref<const Eigen::VectorXd>& x, Control
     x_used_ = hold ? &x_good_ : &lqr_.X();
     k_used_ = hold ? &k_good_ : &lqr_.K();
     out.fallback = true;
-    last_solved_ = have_two_ = false;
+    solved_in_a_row_ = 0;
     out.residual = std::numeric_limits<double>::quiet_NaN();
     out.detail = to_string(result_.status) + (result_.detail.empty() ? "" : ": " + result_.detail);
   }

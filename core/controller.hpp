@@ -120,8 +120,9 @@ class SdreController final : public Controller {
   Eigen::MatrixXd x_good_, k_good_, x_before_good_, warm_;
   Eigen::VectorXd xx_;  // X x
   bool have_good_ = false;
-  bool last_solved_ = false;  // the last sample's solve succeeded (x_good_ is its X)
-  bool have_two_ = false;     // x_good_ and x_before_good_ are of the last two samples
+  // The samples just before this one that solved, up to 2: with 1 x_good_ is the last sample's
+  // X, with 2 also x_before_good_ the one before's.
+  int solved_in_a_row_ = 0;
   const Eigen::MatrixXd* x_used_;
   const Eigen::MatrixXd* k_used_;
 };

@@ -16,8 +16,9 @@ std::string paper_experiment() {
   return s.str();
 }
 
-// The paper's experiment with one substring replaced, written next to a copy-free arm path.
-std::string load_error(const std::string& from, const std::string& to) {
+// The paper's experiment with one substring replaced, loaded from a temporary directory with its
+// arm path made absolute.
+sdre::ExperimentConfig load_changed(const std::string& from, const std::string& to) {
   std::string text = paper_experiment();
   const auto at = text.find(from);
   REQUIRE(at != std::string::npos);
@@ -30,8 +31,13 @@ std::string load_error(const std::string& from, const std::string& to) {
                  sdre::test::source_path("data/arms/nakayama2015-printed.yaml"));
   }
   const sdre::test::TempDir dir;
+  return sdre::load_experiment_file(dir.write("experiment.yaml", text));
+}
+
+// The message of the error that load_changed(from, to) throws.
+std::string load_error(const std::string& from, const std::string& to) {
   try {
-    sdre::load_experiment_file(dir.write("experiment.yaml", text));
+    load_changed(from, to);
   } catch (const std::invalid_argument& e) {
     return e.what();
   }
@@ -61,14 +67,7 @@ TEST_CASE("experiment file: the paper's experiment", "[experiment-file]") {
 TEST_CASE("experiment file: warm_start by name, and the booleans of older files",
           "[experiment-file]") {
   const auto warm_start_of = [](const std::string& value) {
-    std::string text = paper_experiment();
-    const std::string arm = "../../data/arms/nakayama2015-printed.yaml";
-    text.replace(text.find(arm), arm.size(),
-                 sdre::test::source_path("data/arms/nakayama2015-printed.yaml"));
-    const std::string key = "R: 10}";
-    text.replace(text.find(key), key.size(), "R: 10, warm_start: " + value + "}");
-    const sdre::test::TempDir dir;
-    const auto config = sdre::load_experiment_file(dir.write("experiment.yaml", text));
+    const auto config = load_changed("R: 10}", "R: 10, warm_start: " + value + "}");
     CHECK(config.resolved["controllers"][0]["warm_start"] ==
           to_string(config.controllers[0].warm_start));
     return config.controllers[0].warm_start;
