@@ -5,6 +5,7 @@
 #include <string>
 
 #include "solvers/detail/lapack.hpp"
+#include "solvers/detail/simd_clones.hpp"
 #include "solvers/detail/static_size.hpp"
 
 namespace sdre {
@@ -48,6 +49,20 @@ void unpack_symmetric(const double* v, Eigen::MatrixXd& y, int runtime_n) {
   double* out = y.data();
   for (int j = 0; j < n; ++j)
     for (int i = 0; i <= j; ++i) out[i + j * n] = out[j + i * n] = v[sym_index(i, j)];
+}
+
+// out = M v for the 10 x 10 inverse M of the symmetric Kronecker system of n = 4 (column-major),
+// each entry summed over the columns in order. __restrict and a fixed size keep out in registers;
+// the AVX2 clone does four rows an instruction, with the same sums (no fused multiply-add).
+SDRE_SIMD_CLONES void inverse_product10(const double* __restrict m, const double* __restrict v,
+                                        double* __restrict out) {
+  constexpr int kUnknowns = 10;
+  double sum[kUnknowns] = {};
+  for (int j = 0; j < kUnknowns; ++j) {
+    const double vj = v[j];
+    for (int i = 0; i < kUnknowns; ++i) sum[i] += m[i + j * kUnknowns] * vj;
+  }
+  for (int i = 0; i < kUnknowns; ++i) out[i] = sum[i];
 }
 
 }  // namespace
@@ -157,10 +172,14 @@ LyapunovStatus LyapunovSolver::resolve(const Eigen::Ref<const Eigen::MatrixXd>& 
       pack_symmetric<size()>(w, packed_.data(), n);
       const double* inverse = lu_.inverse().data();
       double* out = rhs_.data();
-      for (int i = 0; i < unknowns; ++i) out[i] = 0.0;
-      for (int j = 0; j < unknowns; ++j) {
-        const double v = packed_(j);
-        for (int i = 0; i < unknowns; ++i) out[i] += inverse[i + j * unknowns] * v;
+      if (unknowns == 10) {
+        inverse_product10(inverse, packed_.data(), out);
+      } else {
+        for (int i = 0; i < unknowns; ++i) out[i] = 0.0;
+        for (int j = 0; j < unknowns; ++j) {
+          const double v = packed_(j);
+          for (int i = 0; i < unknowns; ++i) out[i] += inverse[i + j * unknowns] * v;
+        }
       }
     } else {
       pack_symmetric<size()>(w, rhs_.data(), n);

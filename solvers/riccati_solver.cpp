@@ -8,6 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "solvers/detail/simd_clones.hpp"
 #include "solvers/detail/static_size.hpp"
 #include "solvers/riccati_backends.hpp"
 
@@ -133,12 +134,14 @@ std::string shape(const Eigen::Ref<const Eigen::MatrixXd>& m) {
 // static) so that the compiler sees no aliasing and unrolls the fixed sizes. The summation order
 // (each product entry summed over k in order, X G X summed before it is subtracted) is kept as
 // it was: the Schur backend's refinement decisions compare this residual with a threshold near
-// rounding level (solvers/README.md, "Left to do").
+// rounding level (solvers/README.md, "Left to do"). Every product is formed a column at a time,
+// column_j += M(:, k) * N(k, j) for k in order, which sums each entry in that order and runs
+// down contiguous columns (two or four rows an instruction).
 template <int kN>
-void care_residual_kernel(const double* a, Eigen::Index lda, const double* g, Eigen::Index ldg,
-                          const double* q, Eigen::Index ldq, const double* x, Eigen::Index ldx,
-                          double* residual, double* work_buffer, int runtime_n,
-                          double& norm_residual, double& norm_x) {
+[[gnu::always_inline]] inline void care_residual_body(
+    const double* a, Eigen::Index lda, const double* g, Eigen::Index ldg, const double* q,
+    Eigen::Index ldq, const double* x, Eigen::Index ldx, double* residual, double* work_buffer,
+    int runtime_n, double& norm_residual, double& norm_x) {
   const int n = kN > 0 ? kN : runtime_n;
   std::array<double, (kN > 0 ? kN * kN : 1)> local{};
   double* work = kN > 0 ? local.data() : work_buffer;
@@ -161,12 +164,21 @@ void care_residual_kernel(const double* a, Eigen::Index lda, const double* g, Ei
   }
   norm_residual = norm_x = 0.0;
   for (int j = 0; j < n; ++j) {  // residual -= X (G X), each entry of X G X summed first
-    double column_r = 0.0, column_x = 0.0;
-    for (int i = 0; i < n; ++i) {
-      double xgx = 0.0;
-      for (int k = 0; k < n; ++k) xgx += x[i + k * ldx] * work[k + j * n];
-      residual[i + j * n] -= xgx;
+    if constexpr (kN > 0) {
+      std::array<double, kN> xgx{};
+      for (int k = 0; k < n; ++k) {
+        const double wkj = work[k + j * n];
+        for (int i = 0; i < n; ++i) xgx[i] += x[i + k * ldx] * wkj;
+      }
+      for (int i = 0; i < n; ++i) residual[i + j * n] -= xgx[i];
+    } else {  // the same sums, an entry at a time (no column buffer of run-time size)
+      for (int i = 0; i < n; ++i) {
+        double xgx = 0.0;
+        for (int k = 0; k < n; ++k) xgx += x[i + k * ldx] * work[k + j * n];
+        residual[i + j * n] -= xgx;
+      }
     }
+    double column_r = 0.0, column_x = 0.0;
     for (int i = 0; i < n; ++i) {
       column_r += std::abs(residual[i + j * n]);
       column_x += std::abs(x[i + j * ldx]);
@@ -174,6 +186,25 @@ void care_residual_kernel(const double* a, Eigen::Index lda, const double* g, Ei
     norm_residual = std::max(norm_residual, column_r);
     norm_x = std::max(norm_x, column_x);
   }
+}
+
+template <int kN>
+void care_residual_kernel(const double* a, Eigen::Index lda, const double* g, Eigen::Index ldg,
+                          const double* q, Eigen::Index ldq, const double* x, Eigen::Index ldx,
+                          double* residual, double* work_buffer, int runtime_n,
+                          double& norm_residual, double& norm_x) {
+  care_residual_body<kN>(a, lda, g, ldg, q, ldq, x, ldx, residual, work_buffer, runtime_n,
+                         norm_residual, norm_x);
+}
+
+// The SDRE loop's size (4 states) also for AVX2, where a column is one register: the same
+// element-wise sums without fused multiply-adds, so the result does not depend on the CPU.
+SDRE_SIMD_CLONES void care_residual_kernel4(const double* a, Eigen::Index lda, const double* g,
+                                            Eigen::Index ldg, const double* q, Eigen::Index ldq,
+                                            const double* x, Eigen::Index ldx, double* residual,
+                                            double* norm_residual, double* norm_x) {
+  care_residual_body<4>(a, lda, g, ldg, q, ldq, x, ldx, residual, nullptr, 4, *norm_residual,
+                        *norm_x);
 }
 
 struct RegistryEntry {
@@ -231,11 +262,17 @@ double care_residual(const Eigen::Ref<const Eigen::MatrixXd>& a,
   residual.resize(n, n);
   work.resize(n, n);
   double numerator = 0.0, nx = 0.0;
-  detail::with_static_size<2, 4, 6>(n, [&](auto size) {
-    care_residual_kernel<size()>(a.data(), a.outerStride(), g.data(), g.outerStride(), q.data(),
-                                 q.outerStride(), x.data(), x.outerStride(), residual.data(),
-                                 work.data(), n, numerator, nx);
-  });
+  if (n == 4) {
+    care_residual_kernel4(a.data(), a.outerStride(), g.data(), g.outerStride(), q.data(),
+                          q.outerStride(), x.data(), x.outerStride(), residual.data(), &numerator,
+                          &nx);
+  } else {
+    detail::with_static_size<2, 6>(n, [&](auto size) {
+      care_residual_kernel<size()>(a.data(), a.outerStride(), g.data(), g.outerStride(), q.data(),
+                                   q.outerStride(), x.data(), x.outerStride(), residual.data(),
+                                   work.data(), n, numerator, nx);
+    });
+  }
   const double denominator = norm_q + 2.0 * norm_a * nx + nx * nx * norm_g;
   if (denominator == 0.0) return numerator == 0.0 ? 0.0 : std::numeric_limits<double>::infinity();
   return numerator / denominator;
