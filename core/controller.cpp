@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <stdexcept>
+#include <string>
 
 namespace sdre {
 
@@ -45,18 +46,34 @@ SdreController::SdreController(const SdlrModel& model, const Eigen::MatrixXd& q,
       lqr_(model, q, r, backend),
       a_(model.state_size(), model.state_size()),
       b_(model.state_size(), model.input_size()),
-      x_before_good_(model.state_size(), model.state_size()),
       warm_(model.state_size(), model.state_size()),
       x_used_(&lqr_.X()),
-      k_used_(&lqr_.K()) {}
+      k_used_(&lqr_.K()) {
+  if (settings_.extrapolation_order < 1 || settings_.extrapolation_order > 3) {
+    throw std::invalid_argument(
+        "SdreControllerSettings::extrapolation_order: expected 1, 2 or 3, got " +
+        std::to_string(settings_.extrapolation_order));
+  }
+  if (settings_.warm_start == WarmStart::kExtrapolated) {
+    x_before_.assign(static_cast<std::size_t>(settings_.extrapolation_order),
+                     Eigen::MatrixXd(model.state_size(), model.state_size()));
+  }
+}
 
 void SdreController::compute(const Eigen::Ref<const Eigen::VectorXd>& x, ControlSample& out) {
   model_.state_matrix(x, a_);
   model_.input_matrix(x, b_);
   const Eigen::MatrixXd* warm = nullptr;
   if (settings_.warm_start != WarmStart::kNone && have_good_) warm = &x_good_;
-  if (settings_.warm_start == WarmStart::kExtrapolated && solved_in_a_row_ == 2) {
-    warm_ = 2.0 * x_good_ - x_before_good_;
+  if (settings_.warm_start == WarmStart::kExtrapolated && solved_in_a_row_ >= 2) {
+    // The extrapolating polynomial at t_k: the binomial coefficients of the degree's difference,
+    // X0 = sum_{j=1}^{d+1} (-1)^(j+1) C(d+1, j) X_{k-j}.
+    static constexpr double kCoefficients[3][4] = {
+        {2.0, -1.0}, {3.0, -3.0, 1.0}, {4.0, -6.0, 4.0, -1.0}};
+    const int degree = std::min(settings_.extrapolation_order, solved_in_a_row_ - 1);
+    const double* c = kCoefficients[degree - 1];
+    warm_ = c[0] * x_good_;
+    for (int j = 1; j <= degree; ++j) warm_ += c[j] * x_before_[j - 1];
     warm = &warm_;
   }
   solver_->solve({a_, b_, q_, r_}, warm, result_);
@@ -64,8 +81,12 @@ void SdreController::compute(const Eigen::Ref<const Eigen::VectorXd>& x, Control
   out.iterations = result_.iterations;
   out.status = result_.status;
   if (result_.ok()) {
-    if (solved_in_a_row_ > 0) x_before_good_ = x_good_;  // x_good_ is the sample before's
-    solved_in_a_row_ = std::min(solved_in_a_row_ + 1, 2);
+    if (!x_before_.empty() && solved_in_a_row_ > 0) {
+      // Shift the history by one: x_good_ (the sample before's) becomes x_before_[0].
+      std::rotate(x_before_.rbegin(), x_before_.rbegin() + 1, x_before_.rend());
+      x_before_.front() = x_good_;
+    }
+    solved_in_a_row_ = std::min(solved_in_a_row_ + 1, static_cast<int>(x_before_.size()) + 1);
     x_good_ = result_.X;
     k_good_ = result_.K;
     have_good_ = true;

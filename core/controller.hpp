@@ -13,6 +13,7 @@
 #include <Eigen/Core>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "core/sdlr_model.hpp"
 #include "solvers/riccati_solver.hpp"
@@ -33,7 +34,7 @@ enum class FailurePolicy {
 enum class WarmStart {
   kNone,          // every sample solved from scratch
   kPrevious,      // X0 = X(x_{k-1})
-  kExtrapolated,  // X0 = 2 X(x_{k-1}) - X(x_{k-2}) when both solved, else X(x_{k-1})
+  kExtrapolated,  // X0 extrapolated from the last solved samples (extrapolation_order)
 };
 
 struct ControlSample {
@@ -90,6 +91,14 @@ inline RiccatiSettings sdre_loop_riccati_settings() {
 struct SdreControllerSettings {
   FailurePolicy on_failure = FailurePolicy::kHoldLastGain;  // see FailurePolicy
   WarmStart warm_start = WarmStart::kExtrapolated;
+  // kExtrapolated: X0 is the polynomial of this degree (1 to 3) through X at the last degree + 1
+  // samples, which all solved (fewer after a failure or at the start, down to X(x_{k-1}) alone):
+  //   1: 2 X_{k-1} - X_{k-2}                        (off by O(T^2) where X_{k-1} is off by O(T))
+  //   2: 3 X_{k-1} - 3 X_{k-2} + X_{k-3}            (O(T^3))
+  //   3: 4 X_{k-1} - 6 X_{k-2} + 4 X_{k-3} - X_{k-4} (O(T^4))
+  // The samples of a 1 ms loop lie on a smooth path, so each degree leaves the Newton-Kleinman
+  // backend fewer corrections (the paper's 1 s run on the bilinear plant: 3,425, 2,866 and 2,474).
+  int extrapolation_order = 3;
   // The backend's settings. The loop needs X and K only, so the closed-loop eigenvalues (a Schur
   // form per sample) and the rcond estimate of Newton-Kleinman's last Lyapunov system (each about
   // a fifth of a warm solve) are not computed unless asked for; the residual of every sample is.
@@ -114,14 +123,16 @@ class SdreController final : public Controller {
   std::unique_ptr<RiccatiSolver> solver_;
   LqrController lqr_;
   // Workspace (sized once): A(x), B(x), the solve's result, the last good (X, K), the X solved
-  // at the sample before it and the extrapolated warm start.
+  // at the samples before it and the extrapolated warm start.
   Eigen::MatrixXd a_, b_;
   RiccatiResult result_;
-  Eigen::MatrixXd x_good_, k_good_, x_before_good_, warm_;
+  Eigen::MatrixXd x_good_, k_good_, warm_;
+  // x_before_[i]: X of the (i + 2)-th last sample, for the extrapolation (extrapolation_order).
+  std::vector<Eigen::MatrixXd> x_before_;
   Eigen::VectorXd xx_;  // X x
   bool have_good_ = false;
-  // The samples just before this one that solved, up to 2: with 1 x_good_ is the last sample's
-  // X, with 2 also x_before_good_ the one before's.
+  // The samples just before this one that solved, up to extrapolation_order + 1: x_good_ is the
+  // last one's X, x_before_[0..solved_in_a_row_ - 2] those of the ones before it.
   int solved_in_a_row_ = 0;
   const Eigen::MatrixXd* x_used_;
   const Eigen::MatrixXd* k_used_;

@@ -5,6 +5,8 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "core/bilinear_model.hpp"
 #include "tests/support/test_arms.hpp"
@@ -80,7 +82,8 @@ TEST_CASE("controllers: every warm start converges to the same X; extrapolation 
           "[controller]") {
   // States along a smooth path like the paper's run (1 ms apart): the warm start changes where
   // each Newton-Kleinman solve starts, not the X it converges to (checked against Schur from
-  // scratch at every state).
+  // scratch at every state). Each degree of extrapolation starts closer, so needs fewer
+  // corrections than the one below it.
   const sdre::BilinearModel model = paper_model();
   const Eigen::MatrixXd q = 1e-3 * Eigen::MatrixXd::Identity(4, 4);
   const Eigen::MatrixXd r = 10 * Eigen::MatrixXd::Identity(6, 6);
@@ -90,31 +93,58 @@ TEST_CASE("controllers: every warm start converges to the same X; extrapolation 
                            0.7 * std::cos(7 * t), 9 * std::exp(-6 * t) * std::sin(9 * t));
   };
   std::unique_ptr<sdre::RiccatiSolver> schur = sdre::make_riccati_solver("schur");
-  int corrections[3] = {0, 0, 0};
-  const sdre::WarmStart starts[3] = {sdre::WarmStart::kNone, sdre::WarmStart::kPrevious,
-                                     sdre::WarmStart::kExtrapolated};
-  for (int i = 0; i < 3; ++i) {
+  struct Start {
+    const char* name;
+    sdre::WarmStart warm_start;
+    int order;
+  };
+  const Start starts[] = {{"none", sdre::WarmStart::kNone, 3},
+                          {"previous", sdre::WarmStart::kPrevious, 3},
+                          {"extrapolated, degree 1", sdre::WarmStart::kExtrapolated, 1},
+                          {"extrapolated, degree 2", sdre::WarmStart::kExtrapolated, 2},
+                          {"extrapolated, degree 3", sdre::WarmStart::kExtrapolated, 3}};
+  std::vector<int> corrections;
+  for (const Start& start : starts) {
     sdre::SdreControllerSettings settings;
-    settings.warm_start = starts[i];
+    settings.warm_start = start.warm_start;
+    settings.extrapolation_order = start.order;
     sdre::SdreController controller(model, q, r, "newton-kleinman", settings);
     double worst = 0.0;
+    int count = 0;
     for (int k = 0; k < 300; ++k) {
       const Eigen::Vector4d x = state(k);
       sdre::ControlSample sample;
       controller.compute(x, sample);
       REQUIRE(!sample.fallback);
-      corrections[i] += sample.iterations;
+      count += sample.iterations;
       const sdre::RiccatiResult reference = schur->solve({model.a(), model.B(x), q, r});
       REQUIRE(reference.ok());
       worst = std::max(worst, (controller.X() - reference.X).norm() / reference.X.norm());
     }
-    INFO("warm start " << i << ": largest relative gap to Schur " << worst);
+    INFO("warm start " << start.name << ": largest relative gap to Schur " << worst << ", " << count
+                       << " corrections");
     CHECK(worst < 1e-12);
+    corrections.push_back(count);
   }
-  INFO("corrections: none " << corrections[0] << ", previous " << corrections[1]
-                            << ", extrapolated " << corrections[2]);
   // (Without a warm start the backend solves by Schur, with no Newton corrections.)
-  CHECK(corrections[2] < corrections[1]);
+  for (std::size_t i = 2; i < corrections.size(); ++i) {
+    INFO(starts[i].name << ": " << corrections[i] << " corrections, " << starts[i - 1].name << ": "
+                        << corrections[i - 1]);
+    CHECK(corrections[i] < corrections[i - 1]);
+  }
+}
+
+TEST_CASE("controllers: the extrapolation's degree is checked", "[controller]") {
+  const sdre::BilinearModel model = paper_model();
+  const Eigen::MatrixXd q = 1e-3 * Eigen::MatrixXd::Identity(4, 4);
+  const Eigen::MatrixXd r = 10 * Eigen::MatrixXd::Identity(6, 6);
+  for (const int order : {0, 4}) {
+    sdre::SdreControllerSettings settings;
+    settings.extrapolation_order = order;
+    CHECK_THROWS_WITH(
+        sdre::SdreController(model, q, r, "newton-kleinman", settings),
+        Catch::Contains("extrapolation_order: expected 1, 2 or 3, got " + std::to_string(order)));
+  }
 }
 
 TEST_CASE("controllers: the failure policy where the SDRE has no solution", "[controller]") {
