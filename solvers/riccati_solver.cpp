@@ -344,6 +344,9 @@ namespace {
 bool same(const Eigen::Ref<const Eigen::MatrixXd>& x, const Eigen::MatrixXd& seen) {
   if (x.rows() != seen.rows() || x.cols() != seen.cols()) return false;
   const auto column_bytes = static_cast<std::size_t>(x.rows()) * sizeof(double);
+  if (x.outerStride() == x.rows())  // contiguous, as the SDRE loop's matrices are: one comparison
+    return std::memcmp(x.data(), seen.data(), column_bytes * static_cast<std::size_t>(x.cols())) ==
+           0;
   for (Eigen::Index j = 0; j < x.cols(); ++j) {
     if (std::memcmp(x.data() + j * x.outerStride(), seen.data() + j * seen.rows(), column_bytes) !=
         0)
@@ -417,7 +420,10 @@ bool RiccatiSolver::validate(const RiccatiProblem& p, const Eigen::MatrixXd* war
     norm_a_seen_ = norm1(p.A);
   }
   // G = B R^{-1} B^T = (L^{-1} B^T)^T (L^{-1} B^T).
-  rinv_bt_ = p.B.transpose();
+  rinv_bt_.resize(m, n);  // B^T, by plain loops (Eigen's transposed assignment costs more here)
+  for (Eigen::Index i = 0; i < n; ++i) {
+    for (Eigen::Index k = 0; k < m; ++k) rinv_bt_(k, i) = p.B(i, k);
+  }
   lower_solve(r_llt_.matrixLLT(), rinv_bt_);
   g_.resize(n, n);
   detail::with_static_size<2, 3, 4, 6>(
