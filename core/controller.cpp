@@ -49,13 +49,13 @@ SdreController::SdreController(const SdlrModel& model, const Eigen::MatrixXd& q,
       warm_(model.state_size(), model.state_size()),
       x_used_(&lqr_.X()),
       k_used_(&lqr_.K()) {
-  if (settings_.extrapolation_order < 1 || settings_.extrapolation_order > 3) {
+  if (settings_.extrapolation_degree < 1 || settings_.extrapolation_degree > 3) {
     throw std::invalid_argument(
-        "SdreControllerSettings::extrapolation_order: expected 1, 2 or 3, got " +
-        std::to_string(settings_.extrapolation_order));
+        "SdreControllerSettings::extrapolation_degree: expected 1, 2 or 3, got " +
+        std::to_string(settings_.extrapolation_degree));
   }
   if (settings_.warm_start == WarmStart::kExtrapolated) {
-    x_before_.assign(static_cast<std::size_t>(settings_.extrapolation_order),
+    x_before_.assign(static_cast<std::size_t>(settings_.extrapolation_degree),
                      Eigen::MatrixXd(model.state_size(), model.state_size()));
   }
 }
@@ -70,7 +70,7 @@ void SdreController::compute(const Eigen::Ref<const Eigen::VectorXd>& x, Control
     // X0 = sum_{j=1}^{d+1} (-1)^(j+1) C(d+1, j) X_{k-j}.
     static constexpr double kCoefficients[3][4] = {
         {2.0, -1.0}, {3.0, -3.0, 1.0}, {4.0, -6.0, 4.0, -1.0}};
-    const int degree = std::min(settings_.extrapolation_order, solved_in_a_row_ - 1);
+    const int degree = std::min(settings_.extrapolation_degree, solved_in_a_row_ - 1);
     const double* c = kCoefficients[degree - 1];
     warm_ = c[0] * x_good_;
     for (int j = 1; j <= degree; ++j) warm_ += c[j] * x_before_[j - 1];

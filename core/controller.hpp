@@ -34,7 +34,7 @@ enum class FailurePolicy {
 enum class WarmStart {
   kNone,          // every sample solved from scratch
   kPrevious,      // X0 = X(x_{k-1})
-  kExtrapolated,  // X0 extrapolated from the last solved samples (extrapolation_order)
+  kExtrapolated,  // X0 extrapolated from the last solved samples (extrapolation_degree)
 };
 
 struct ControlSample {
@@ -98,7 +98,7 @@ struct SdreControllerSettings {
   //   3: 4 X_{k-1} - 6 X_{k-2} + 4 X_{k-3} - X_{k-4} (O(T^4))
   // The samples of a 1 ms loop lie on a smooth path, so each degree leaves the Newton-Kleinman
   // backend fewer corrections (the paper's 1 s run on the bilinear plant: 3,425, 2,866 and 2,474).
-  int extrapolation_order = 3;
+  int extrapolation_degree = 3;
   // The backend's settings. The loop needs X and K only, so the closed-loop eigenvalues (a Schur
   // form per sample) and the rcond estimate of Newton-Kleinman's last Lyapunov system (each about
   // a fifth of a warm solve) are not computed unless asked for; the residual of every sample is.
@@ -127,11 +127,11 @@ class SdreController final : public Controller {
   Eigen::MatrixXd a_, b_;
   RiccatiResult result_;
   Eigen::MatrixXd x_good_, k_good_, warm_;
-  // x_before_[i]: X of the (i + 2)-th last sample, for the extrapolation (extrapolation_order).
+  // x_before_[i]: X of the (i + 2)-th last sample, for the extrapolation (extrapolation_degree).
   std::vector<Eigen::MatrixXd> x_before_;
   Eigen::VectorXd xx_;  // X x
   bool have_good_ = false;
-  // The samples just before this one that solved, up to extrapolation_order + 1: x_good_ is the
+  // The samples just before this one that solved, up to extrapolation_degree + 1: x_good_ is the
   // last one's X, x_before_[0..solved_in_a_row_ - 2] those of the ones before it.
   int solved_in_a_row_ = 0;
   const Eigen::MatrixXd* x_used_;

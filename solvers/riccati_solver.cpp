@@ -188,15 +188,6 @@ template <int kN>
   }
 }
 
-template <int kN>
-void care_residual_kernel(const double* a, Eigen::Index lda, const double* g, Eigen::Index ldg,
-                          const double* q, Eigen::Index ldq, const double* x, Eigen::Index ldx,
-                          double* residual, double* work_buffer, int runtime_n,
-                          double& norm_residual, double& norm_x) {
-  care_residual_body<kN>(a, lda, g, ldg, q, ldq, x, ldx, residual, work_buffer, runtime_n,
-                         norm_residual, norm_x);
-}
-
 // The SDRE loop's size (4 states) also for AVX2, where a column is one register: the same
 // element-wise sums without fused multiply-adds, so the result does not depend on the CPU.
 SDRE_SIMD_CLONES void care_residual_kernel4(const double* a, Eigen::Index lda, const double* g,
@@ -268,9 +259,9 @@ double care_residual(const Eigen::Ref<const Eigen::MatrixXd>& a,
                           &nx);
   } else {
     detail::with_static_size<2, 6>(n, [&](auto size) {
-      care_residual_kernel<size()>(a.data(), a.outerStride(), g.data(), g.outerStride(), q.data(),
-                                   q.outerStride(), x.data(), x.outerStride(), residual.data(),
-                                   work.data(), n, numerator, nx);
+      care_residual_body<size()>(a.data(), a.outerStride(), g.data(), g.outerStride(), q.data(),
+                                 q.outerStride(), x.data(), x.outerStride(), residual.data(),
+                                 work.data(), n, numerator, nx);
     });
   }
   const double denominator = norm_q + 2.0 * norm_a * nx + nx * nx * norm_g;

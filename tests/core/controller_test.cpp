@@ -107,7 +107,7 @@ TEST_CASE("controllers: every warm start converges to the same X; extrapolation 
   for (const Start& start : starts) {
     sdre::SdreControllerSettings settings;
     settings.warm_start = start.warm_start;
-    settings.extrapolation_order = start.order;
+    settings.extrapolation_degree = start.order;
     sdre::SdreController controller(model, q, r, "newton-kleinman", settings);
     double worst = 0.0;
     int count = 0;
@@ -140,10 +140,10 @@ TEST_CASE("controllers: the extrapolation's degree is checked", "[controller]") 
   const Eigen::MatrixXd r = 10 * Eigen::MatrixXd::Identity(6, 6);
   for (const int order : {0, 4}) {
     sdre::SdreControllerSettings settings;
-    settings.extrapolation_order = order;
+    settings.extrapolation_degree = order;
     CHECK_THROWS_WITH(
         sdre::SdreController(model, q, r, "newton-kleinman", settings),
-        Catch::Contains("extrapolation_order: expected 1, 2 or 3, got " + std::to_string(order)));
+        Catch::Contains("extrapolation_degree: expected 1, 2 or 3, got " + std::to_string(order)));
   }
 }
 
