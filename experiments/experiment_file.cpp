@@ -299,7 +299,8 @@ ExperimentConfig parse_experiment_file(const std::string& text, const std::strin
   std::set<std::string> names;
   for (std::size_t i = 0; i < controllers.size(); ++i) {
     const YamlValue c = controllers[i];
-    c.allow_only({"name", "kind", "backend", "Q", "R", "on_failure", "warm_start"});
+    c.allow_only(
+        {"name", "kind", "backend", "Q", "R", "on_failure", "warm_start", "extrapolation_degree"});
     ControllerConfig cc;
     const YamlValue name = c.required("name");
     cc.name = name.as_string();
@@ -326,6 +327,9 @@ ExperimentConfig parse_experiment_file(const std::string& text, const std::strin
                                                  {"true", WarmStartName::kExtrapolated},
                                                  {"false", WarmStartName::kNone}});
     }
+    if (const auto v = c.optional("extrapolation_degree")) {
+      cc.extrapolation_degree = static_cast<int>(v->as_whole_number(1, 3));
+    }
     config.controllers.push_back(std::move(cc));
   }
 
@@ -344,7 +348,8 @@ ExperimentConfig parse_experiment_file(const std::string& text, const std::strin
          {"R", weight_json(c.R)},
          {"on_failure",
           c.on_failure == FailurePolicyName::kHoldLastGain ? "hold-last-gain" : "lqr-gain"},
-         {"warm_start", to_string(c.warm_start)}});
+         {"warm_start", to_string(c.warm_start)},
+         {"extrapolation_degree", c.extrapolation_degree}});
   }
   const auto& nst = config.arm.parameters.nst;
   config.resolved = {

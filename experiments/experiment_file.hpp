@@ -60,6 +60,10 @@ struct ControllerConfig {
   Eigen::MatrixXd R;
   FailurePolicyName on_failure = FailurePolicyName::kHoldLastGain;
   WarmStartName warm_start = WarmStartName::kExtrapolated;
+  // `extrapolation_degree: 1 | 2 | 3` (SdreControllerSettings::extrapolation_degree): the
+  // polynomial through the last samples' X that an extrapolated warm start evaluates; 1, the
+  // line, is what `extrapolated` meant before the thirteenth session.
+  int extrapolation_degree = 3;
 };
 
 // One axis of the certificate's box: a named state (dq_i, dqdot_i) in the unit its key names

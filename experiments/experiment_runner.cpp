@@ -64,6 +64,7 @@ std::unique_ptr<Controller> make_controller(const ExperimentSetup& setup,
   settings.warm_start = c.warm_start == WarmStartName::kExtrapolated ? WarmStart::kExtrapolated
                         : c.warm_start == WarmStartName::kPrevious   ? WarmStart::kPrevious
                                                                      : WarmStart::kNone;
+  settings.extrapolation_degree = c.extrapolation_degree;
   return std::make_unique<SdreController>(setup.model, c.Q, c.R, c.backend, settings);
 }
 

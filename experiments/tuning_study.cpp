@@ -863,7 +863,8 @@ std::string best_experiment_yaml(const TuningStudyConfig& s, const ControllerCon
            ",\n     Q: " + yaml_list(c.Q.diagonal()) + ",\n     R: " + yaml_list(c.R.diagonal()) +
            ",\n     on_failure: " +
            (c.on_failure == FailurePolicyName::kHoldLastGain ? "hold-last-gain" : "lqr-gain") +
-           ", warm_start: " + to_string(c.warm_start) + "}\n";
+           ", warm_start: " + to_string(c.warm_start) +
+           ", extrapolation_degree: " + std::to_string(c.extrapolation_degree) + "}\n";
   };
   std::ostringstream out;
   out << "# Written by `sdre tune " << s.path << "`: the tuned weights and the baseline ("

@@ -62,6 +62,24 @@ TEST_CASE("experiment file: the paper's experiment", "[experiment-file]") {
   CHECK(config.resolved["scenario"]["q_initial_deg"][0].get<double>() == Approx(-45));
   CHECK(config.controllers[0].warm_start == sdre::WarmStartName::kExtrapolated);
   CHECK(config.resolved["controllers"][0]["warm_start"] == "extrapolated");
+  CHECK(config.controllers[0].extrapolation_degree == 3);
+  CHECK(config.resolved["controllers"][0]["extrapolation_degree"] == 3);
+}
+
+TEST_CASE("experiment file: the warm start's extrapolation degree", "[experiment-file]") {
+  for (const int degree : {1, 2, 3}) {
+    const auto config =
+        load_changed("R: 10}", "R: 10, extrapolation_degree: " + std::to_string(degree) + "}");
+    CHECK(config.controllers[0].extrapolation_degree == degree);
+    CHECK(config.resolved["controllers"][0]["extrapolation_degree"] == degree);
+  }
+  for (const std::string bad : {"0", "4", "2.5", "cubic"}) {
+    INFO(bad);
+    CHECK_THAT(
+        load_error("Q: 0.001, R: 10}", "Q: 0.001, R: 10, extrapolation_degree: " + bad + "}"),
+        Catch::Contains("controllers[0].extrapolation_degree") &&
+            Catch::Contains(bad == "cubic" ? "a finite number" : "a whole number in [1, 3]"));
+  }
 }
 
 TEST_CASE("experiment file: warm_start by name, and the booleans of older files",
