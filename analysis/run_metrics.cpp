@@ -16,9 +16,22 @@ RunMetrics compute_run_metrics(const Trajectory& trajectory, double settling_ban
   const int n = trajectory.joints;
   std::vector<double> t(samples.size());
   Eigen::MatrixXd error(static_cast<Eigen::Index>(samples.size()), n);
+  metrics.min_elongation_m = samples[0].elongation.minCoeff();
+  metrics.max_elongation_m = samples[0].elongation.maxCoeff();
+  // One pass over the samples, one view each, in plain loops over the joints and tendons (this
+  // runs once, cold, at the end of every run: Eigen's reductions of run-time size cost more
+  // than the few comparisons).
   for (std::size_t k = 0; k < samples.size(); ++k) {
-    t[k] = samples[k].t;
-    error.row(static_cast<Eigen::Index>(k)) = samples[k].x.head(n).transpose();
+    const TrajectorySampleView s = samples[k];
+    t[k] = s.t;
+    for (int j = 0; j < n; ++j) error(static_cast<Eigen::Index>(k), j) = s.x[j];
+    for (Eigen::Index i = 0; i < s.tension.size(); ++i) {
+      metrics.peak_tension_N = std::max(metrics.peak_tension_N, s.tension[i]);
+      metrics.min_elongation_m = std::min(metrics.min_elongation_m, s.elongation[i]);
+      metrics.max_elongation_m = std::max(metrics.max_elongation_m, s.elongation[i]);
+    }
+    metrics.slack_samples += s.slack_tendons > 0;
+    metrics.out_of_range_samples += s.out_of_range_tendons > 0;
   }
   const double settled = settling_time(t, error, settling_band);
   if (settled >= 0.0) metrics.settling_time_s = settled;
@@ -29,15 +42,6 @@ RunMetrics compute_run_metrics(const Trajectory& trajectory, double settling_ban
     if (e0 == 0.0) continue;
     const double past = (-std::copysign(1.0, e0) * error.col(j)).maxCoeff();
     metrics.overshoot_deg = std::max(metrics.overshoot_deg, past * 180.0 / std::numbers::pi);
-  }
-  metrics.min_elongation_m = samples[0].elongation.minCoeff();
-  metrics.max_elongation_m = samples[0].elongation.maxCoeff();
-  for (const TrajectorySampleView& s : samples) {
-    metrics.peak_tension_N = std::max(metrics.peak_tension_N, s.tension.maxCoeff());
-    metrics.min_elongation_m = std::min(metrics.min_elongation_m, s.elongation.minCoeff());
-    metrics.max_elongation_m = std::max(metrics.max_elongation_m, s.elongation.maxCoeff());
-    metrics.slack_samples += s.slack_tendons > 0;
-    metrics.out_of_range_samples += s.out_of_range_tendons > 0;
   }
   return metrics;
 }
