@@ -18,9 +18,9 @@ RunMetrics compute_run_metrics(const Trajectory& trajectory, double settling_ban
   Eigen::MatrixXd error(static_cast<Eigen::Index>(samples.size()), n);
   metrics.min_elongation_m = samples[0].elongation.minCoeff();
   metrics.max_elongation_m = samples[0].elongation.maxCoeff();
-  // One pass over the samples, one view each, in plain loops over the joints and tendons (this
-  // runs once, cold, at the end of every run: Eigen's reductions of run-time size cost more
-  // than the few comparisons).
+  // One pass over the samples, one view each, in plain loops over the joints and the tendons
+  // (elongation and tension have an entry per tendon). This runs once, cold, at the end of every
+  // run: Eigen's reductions of run-time size cost more there than the few comparisons.
   for (std::size_t k = 0; k < samples.size(); ++k) {
     const TrajectorySampleView s = samples[k];
     t[k] = s.t;

@@ -62,7 +62,7 @@ struct ControllerConfig {
   WarmStartName warm_start = WarmStartName::kExtrapolated;
   // `extrapolation_degree: 1 | 2 | 3` (SdreControllerSettings::extrapolation_degree): the
   // polynomial through the last samples' X that an extrapolated warm start evaluates; 1, the
-  // line, is what `extrapolated` meant before the thirteenth session.
+  // line, is what `extrapolated` meant in earlier versions of sdre.
   int extrapolation_degree = 3;
 };
 
