@@ -51,18 +51,26 @@ void unpack_symmetric(const double* v, Eigen::MatrixXd& y, int runtime_n) {
     for (int i = 0; i <= j; ++i) out[i + j * n] = out[j + i * n] = v[sym_index(i, j)];
 }
 
-// out = M v for the 10 x 10 inverse M of the symmetric Kronecker system of n = 4 (column-major),
-// each entry summed over the columns in order. __restrict and a fixed size keep out in registers;
-// the AVX2 clone does four rows an instruction, with the same sums (no fused multiply-add).
+// out = M v for the inverse M (unknowns x unknowns, column-major) of the symmetric Kronecker
+// system, each entry summed over the columns in order. __restrict keeps out in registers where
+// the size is fixed (kUnknowns > 0, else `unknowns`).
+template <int kUnknowns>
+[[gnu::always_inline]] inline void inverse_product(const double* __restrict m,
+                                                   const double* __restrict v,
+                                                   double* __restrict out, int unknowns) {
+  const int size = kUnknowns > 0 ? kUnknowns : unknowns;
+  for (int i = 0; i < size; ++i) out[i] = 0.0;
+  for (int j = 0; j < size; ++j) {
+    const double vj = v[j];
+    for (int i = 0; i < size; ++i) out[i] += m[i + j * size] * vj;
+  }
+}
+
+// The SDRE loop's size (n = 4: 10 unknowns) also for AVX2, four rows an instruction, with the
+// same sums (no fused multiply-add).
 SDRE_SIMD_CLONES void inverse_product10(const double* __restrict m, const double* __restrict v,
                                         double* __restrict out) {
-  constexpr int kUnknowns = 10;
-  double sum[kUnknowns] = {};
-  for (int j = 0; j < kUnknowns; ++j) {
-    const double vj = v[j];
-    for (int i = 0; i < kUnknowns; ++i) sum[i] += m[i + j * kUnknowns] * vj;
-  }
-  for (int i = 0; i < kUnknowns; ++i) out[i] = sum[i];
+  inverse_product<10>(m, v, out, 10);
 }
 
 }  // namespace
@@ -175,11 +183,7 @@ LyapunovStatus LyapunovSolver::resolve(const Eigen::Ref<const Eigen::MatrixXd>& 
       if (unknowns == 10) {
         inverse_product10(inverse, packed_.data(), out);
       } else {
-        for (int i = 0; i < unknowns; ++i) out[i] = 0.0;
-        for (int j = 0; j < unknowns; ++j) {
-          const double v = packed_(j);
-          for (int i = 0; i < unknowns; ++i) out[i] += inverse[i + j * unknowns] * v;
-        }
+        inverse_product<0>(inverse, packed_.data(), out, unknowns);
       }
     } else {
       pack_symmetric<size()>(w, rhs_.data(), n);
