@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/bilinear_model.hpp"
+#include "tests/support/allocation_counter.hpp"
 #include "tests/support/test_arms.hpp"
 
 namespace {
@@ -132,6 +133,34 @@ TEST_CASE("controllers: every warm start converges to the same X; extrapolation 
                         << corrections[i - 1]);
     CHECK(corrections[i] < corrections[i - 1]);
   }
+}
+
+TEST_CASE("controllers: a warm-started SDRE sample allocates nothing once the history is full",
+          "[controller]") {
+  // The extrapolation's history shifts by moving matrices, not by copying into new ones.
+  const sdre::BilinearModel model = paper_model();
+  const Eigen::MatrixXd q = 1e-3 * Eigen::MatrixXd::Identity(4, 4);
+  const Eigen::MatrixXd r = 10 * Eigen::MatrixXd::Identity(6, 6);
+  sdre::SdreController controller(model, q, r, "newton-kleinman");
+  sdre::ControlSample sample;
+  const auto state = [](int k) {
+    const double t = 1e-3 * k;
+    return Eigen::Vector4d(0.01 * std::sin(7 * t), -0.1 * std::cos(9 * t), 0.07 * std::cos(7 * t),
+                           0.9 * std::sin(9 * t));
+  };
+  for (int k = 0; k < 10; ++k) controller.compute(state(k), sample);  // sizes every workspace
+  long allocations = 0;
+  int fallbacks = 0;
+  {
+    const sdre::test::AllocationCounter counter;
+    for (int k = 10; k < 60; ++k) {
+      controller.compute(state(k), sample);
+      fallbacks += sample.fallback;
+    }
+    allocations = counter.count();
+  }
+  CHECK(fallbacks == 0);
+  CHECK(allocations == 0);
 }
 
 TEST_CASE("controllers: the extrapolation's degree is checked", "[controller]") {
