@@ -50,32 +50,98 @@ double asymmetry1(const Eigen::Ref<const Eigen::MatrixXd>& m) {
 // In place M <- L^{-1} M and M <- L^{-T} M for the lower triangle L of l (a Cholesky factor, k x k
 // for k inputs). Plain loops: at the m = 6 of an SDRE loop Eigen's blocked triangular solve costs
 // more in dispatch than in arithmetic. kK > 0: k known at compile time (detail/static_size.hpp).
+//
+// With k known, the columns go kColumns at a time through local arrays. A column's substitution
+// is a chain of k divisions, each waiting for the one before; one column after another, in place,
+// the loop ran at about one instruction a cycle (perf, fourteenth session), while the chains of
+// different columns are independent and the CPU overlaps them. Every entry gets the same
+// operations in the same order as column by column, so the result is the same to the bit.
+constexpr int kColumns = 4;
+
+template <int kK, int kC>
+void lower_solve_block(const double* __restrict lp, Eigen::Index ld, double* __restrict mp,
+                       Eigen::Index ldm) {
+  double v[kC][kK];
+  for (int c = 0; c < kC; ++c)
+    for (int i = 0; i < kK; ++i) v[c][i] = mp[i + c * ldm];
+  for (int j = 0; j < kK; ++j) {
+    const double d = lp[j + j * ld];
+    for (int c = 0; c < kC; ++c) v[c][j] /= d;
+    for (int i = j + 1; i < kK; ++i) {
+      const double lij = lp[i + j * ld];
+      for (int c = 0; c < kC; ++c) v[c][i] -= lij * v[c][j];
+    }
+  }
+  for (int c = 0; c < kC; ++c)
+    for (int i = 0; i < kK; ++i) mp[i + c * ldm] = v[c][i];
+}
+
+template <int kK, int kC>
+void lower_transposed_solve_block(const double* __restrict lp, Eigen::Index ld,
+                                  double* __restrict mp, Eigen::Index ldm) {
+  double v[kC][kK];
+  for (int c = 0; c < kC; ++c)
+    for (int i = 0; i < kK; ++i) v[c][i] = mp[i + c * ldm];
+  for (int j = kK - 1; j >= 0; --j) {
+    double s[kC];
+    for (int c = 0; c < kC; ++c) s[c] = v[c][j];
+    for (int i = j + 1; i < kK; ++i) {
+      const double lij = lp[i + j * ld];
+      for (int c = 0; c < kC; ++c) s[c] -= lij * v[c][i];
+    }
+    const double d = lp[j + j * ld];
+    for (int c = 0; c < kC; ++c) v[c][j] = s[c] / d;
+  }
+  for (int c = 0; c < kC; ++c)
+    for (int i = 0; i < kK; ++i) mp[i + c * ldm] = v[c][i];
+}
+
+// kColumns columns at a time, then one at a time.
+template <typename Block, typename Single>
+void by_blocks(Eigen::MatrixXd& m, Block block, Single single) {
+  Eigen::Index c = 0;
+  for (; c + kColumns <= m.cols(); c += kColumns) block(m.data() + c * m.outerStride());
+  for (; c < m.cols(); ++c) single(m.data() + c * m.outerStride());
+}
+
 template <int kK>
 void lower_solve_sized(const Eigen::MatrixXd& l, Eigen::MatrixXd& m) {
-  const Eigen::Index k = kK > 0 ? kK : l.rows();
   const double* lp = l.data();
-  const Eigen::Index ld = l.outerStride();
-  for (Eigen::Index c = 0; c < m.cols(); ++c) {
-    double* v = m.col(c).data();
-    for (Eigen::Index j = 0; j < k; ++j) {
-      v[j] /= lp[j + j * ld];
-      const double vj = v[j];
-      for (Eigen::Index i = j + 1; i < k; ++i) v[i] -= lp[i + j * ld] * vj;
+  const Eigen::Index ld = l.outerStride(), ldm = m.outerStride();
+  if constexpr (kK > 0) {
+    by_blocks(
+        m, [&](double* mp) { lower_solve_block<kK, kColumns>(lp, ld, mp, ldm); },
+        [&](double* mp) { lower_solve_block<kK, 1>(lp, ld, mp, ldm); });
+  } else {
+    const Eigen::Index k = l.rows();
+    for (Eigen::Index c = 0; c < m.cols(); ++c) {
+      double* v = m.col(c).data();
+      for (Eigen::Index j = 0; j < k; ++j) {
+        v[j] /= lp[j + j * ld];
+        const double vj = v[j];
+        for (Eigen::Index i = j + 1; i < k; ++i) v[i] -= lp[i + j * ld] * vj;
+      }
     }
   }
 }
 
 template <int kK>
 void lower_transposed_solve_sized(const Eigen::MatrixXd& l, Eigen::MatrixXd& m) {
-  const Eigen::Index k = kK > 0 ? kK : l.rows();
   const double* lp = l.data();
-  const Eigen::Index ld = l.outerStride();
-  for (Eigen::Index c = 0; c < m.cols(); ++c) {
-    double* v = m.col(c).data();
-    for (Eigen::Index j = k - 1; j >= 0; --j) {
-      double s = v[j];
-      for (Eigen::Index i = j + 1; i < k; ++i) s -= lp[i + j * ld] * v[i];
-      v[j] = s / lp[j + j * ld];
+  const Eigen::Index ld = l.outerStride(), ldm = m.outerStride();
+  if constexpr (kK > 0) {
+    by_blocks(
+        m, [&](double* mp) { lower_transposed_solve_block<kK, kColumns>(lp, ld, mp, ldm); },
+        [&](double* mp) { lower_transposed_solve_block<kK, 1>(lp, ld, mp, ldm); });
+  } else {
+    const Eigen::Index k = l.rows();
+    for (Eigen::Index c = 0; c < m.cols(); ++c) {
+      double* v = m.col(c).data();
+      for (Eigen::Index j = k - 1; j >= 0; --j) {
+        double s = v[j];
+        for (Eigen::Index i = j + 1; i < k; ++i) s -= lp[i + j * ld] * v[i];
+        v[j] = s / lp[j + j * ld];
+      }
     }
   }
 }

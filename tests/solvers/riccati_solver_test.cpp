@@ -174,6 +174,42 @@ TEST_CASE("backends agree to 1e-10 relative over the paper's dq2 sweep, Newton-K
   }
 }
 
+TEST_CASE("with a full R, X solves the CARE and K = R^-1 B^T X for every state and input count") {
+  // G = B R^-1 B^T and K go through R's Cholesky factor by substitutions, a few columns at a time
+  // (solvers/riccati_solver.cpp). A diagonal R hides a wrong off-diagonal term, and the solver's
+  // own residual uses its own G, so both are checked here against Eigen's dense solve: every count
+  // of inputs with its own code (2, 3, 4, 6) and some without, every count of states from one
+  // column up to a block of four and a remainder.
+  std::mt19937 random(2015);
+  std::normal_distribution<double> normal;
+  const auto gaussian = [&](int rows, int cols) {
+    MatrixXd m(rows, cols);
+    for (int j = 0; j < cols; ++j)
+      for (int i = 0; i < rows; ++i) m(i, j) = normal(random);
+    return m;
+  };
+  for (int m : {1, 2, 3, 4, 5, 6, 7}) {
+    for (int n : {1, 2, 3, 4, 5, 6, 7, 9}) {
+      const MatrixXd A = gaussian(n, n), B = gaussian(n, m), C = gaussian(n, n);
+      const MatrixXd Q = C.transpose() * C + MatrixXd::Identity(n, n);
+      const MatrixXd F = gaussian(m, m);
+      const MatrixXd R = F * F.transpose() + MatrixXd::Identity(m, m);
+      const MatrixXd Rinv_BT = R.llt().solve(B.transpose());
+      for (const std::string& name : direct_backends()) {
+        INFO(name << ", n = " << n << ", m = " << m);
+        const sdre::RiccatiResult r = sdre::make_riccati_solver(name)->solve({A, B, Q, R});
+        REQUIRE(r.ok());
+        const MatrixXd residual = A.transpose() * r.X + r.X * A - r.X * B * Rinv_BT * r.X + Q;
+        const double scale =
+            2.0 * A.norm() * r.X.norm() + (B * Rinv_BT).norm() * r.X.squaredNorm() + Q.norm();
+        CHECK(residual.norm() <= 1e-12 * scale);
+        const MatrixXd K = Rinv_BT * r.X;
+        CHECK((K - r.K).norm() <= 1e-12 * K.norm());
+      }
+    }
+  }
+}
+
 TEST_CASE("closed-form CAREs, also in badly scaled state coordinates, to a small forward error") {
   // A well-conditioned closed-form problem (scalar condition numbers below 10), then seen in
   // coordinates x' = D x with D = diag(1, s, 1/s, s^2): A' = D A D^-1, B' = D B, Q' = D^-1 Q D^-1,
