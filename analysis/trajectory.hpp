@@ -169,11 +169,16 @@ class TrajectoryCsvStream {
   TrajectorySamples::BlockView blocks_;
   bool certificate_ = false;
   std::unique_ptr<File> file_;
-  std::string block_;
-  std::size_t written_ = 0;         // rows formatted so far; the writer's alone
-  std::size_t last_published_ = 0;  // the loop's alone
+  // What the writer writes, on cache lines of its own (the alignas here and on the next member):
+  // block_'s length changes with every number the writer formats, and a field of the loop's, or
+  // one of the loop's stack variables, on the same line missed the cache at nearly every sample.
+  // With last_published_ beside block_, publish() cost 0.14 ms of a 1 s run (perf, fourteenth
+  // session).
+  alignas(64) std::string block_;
+  std::size_t written_ = 0;                     // rows formatted so far; the writer's alone
+  std::exception_ptr error_;                    // the writer's, read once done_
+  alignas(64) std::size_t last_published_ = 0;  // the loop's alone
   bool in_background_ = false;
-  std::exception_ptr error_;  // the writer's, read once done_
   // Each on a cache line of its own: the writer polls published_, the loop polls done_.
   alignas(64) std::atomic<std::size_t> published_{0};  // rows it may read; kFinished: no more
   alignas(64) std::atomic<bool> done_{false};          // the writer has written its last block
