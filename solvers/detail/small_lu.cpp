@@ -86,6 +86,40 @@ void solve_kernel(const double* a, const int* piv, const double* inverse_pivots,
   }
 }
 
+// solve_kernel on kColumns right-hand sides at once, in a local array: each column's
+// substitutions are a chain of dependent multiply-subtracts, and one column after another, in
+// place, they ran at about a third of the CPU's pace (perf, fourteenth session), while the chains
+// of different columns are independent and overlap. Every entry gets solve_kernel's operations
+// in its order: the same result to the bit.
+constexpr int kColumns = 4;
+
+template <int kN>
+void solve_block_kernel(const double* __restrict a, const int* __restrict piv,
+                        const double* __restrict inverse_pivots, double* __restrict b,
+                        Eigen::Index ldb) {
+  double x[kColumns][kN];
+  for (int c = 0; c < kColumns; ++c)
+    for (int i = 0; i < kN; ++i) x[c][i] = b[i + c * ldb];
+  for (int k = 0; k < kN; ++k)
+    if (piv[k] != k)
+      for (int c = 0; c < kColumns; ++c) std::swap(x[c][k], x[c][piv[k]]);
+  for (int j = 0; j < kN; ++j) {
+    for (int i = j + 1; i < kN; ++i) {
+      const double aij = a[i + j * kN];
+      for (int c = 0; c < kColumns; ++c) x[c][i] -= aij * x[c][j];
+    }
+  }
+  for (int j = kN - 1; j >= 0; --j) {
+    for (int c = 0; c < kColumns; ++c) x[c][j] *= inverse_pivots[j];
+    for (int i = 0; i < j; ++i) {
+      const double aij = a[i + j * kN];
+      for (int c = 0; c < kColumns; ++c) x[c][i] -= aij * x[c][j];
+    }
+  }
+  for (int c = 0; c < kColumns; ++c)
+    for (int i = 0; i < kN; ++i) b[i + c * ldb] = x[c][i];
+}
+
 }  // namespace
 
 bool SmallLu::factorize_in_place() {
@@ -114,7 +148,14 @@ void SmallLu::form_inverse() {
 void SmallLu::solve(Eigen::Ref<Eigen::MatrixXd> b) const {
   const int n = n_;
   with_lu_size(n, [&](auto size) {
-    for (Eigen::Index c = 0; c < b.cols(); ++c)
+    Eigen::Index c = 0;
+    if constexpr (size() > 0) {
+      for (; c + kColumns <= b.cols(); c += kColumns) {
+        solve_block_kernel<size()>(lu_.data(), piv_.data(), inverse_pivots_.data(), b.col(c).data(),
+                                   b.outerStride());
+      }
+    }
+    for (; c < b.cols(); ++c)
       solve_kernel<size()>(lu_.data(), piv_.data(), inverse_pivots_.data(), b.col(c).data(), n);
   });
 }

@@ -39,18 +39,29 @@ double exact_rcond(const MatrixXd& a) {
 TEST_CASE("small LU: solves agree with Eigen's, A x = b and A^T x = b") {
   std::mt19937 rng(11);
   for (int n : {1, 2, 3, 4, 5, 6, 8, 10, 12}) {
-    const MatrixXd a = with_condition(n, 4.0, rng);
-    const MatrixXd b = MatrixXd::Random(n, 3);
-    sdre::detail::SmallLu lu;
-    REQUIRE(lu.factorize(a));
-    MatrixXd x = b, xt = b;
-    lu.solve(x);
-    lu.solve_transposed(xt);
-    const MatrixXd reference = a.partialPivLu().solve(b);
-    const MatrixXd reference_t = a.transpose().partialPivLu().solve(b);
-    // Both backward stable: forward errors within cond(A) ~ 1e4 times rounding.
-    CHECK((x - reference).norm() <= 1e-10 * reference.norm());
-    CHECK((xt - reference_t).norm() <= 1e-10 * reference_t.norm());
+    // Up to three columns one at a time; from four, blocks of four and the rest one at a time.
+    for (int columns : {1, 3, 4, 5, 9}) {
+      INFO("n = " << n << ", " << columns << " columns");
+      const MatrixXd a = with_condition(n, 4.0, rng);
+      const MatrixXd b = MatrixXd::Random(n, columns);
+      sdre::detail::SmallLu lu;
+      REQUIRE(lu.factorize(a));
+      MatrixXd x = b, xt = b;
+      lu.solve(x);
+      lu.solve_transposed(xt);
+      const MatrixXd reference = a.partialPivLu().solve(b);
+      const MatrixXd reference_t = a.transpose().partialPivLu().solve(b);
+      // Both backward stable: forward errors within cond(A) ~ 1e4 times rounding.
+      CHECK((x - reference).norm() <= 1e-10 * reference.norm());
+      CHECK((xt - reference_t).norm() <= 1e-10 * reference_t.norm());
+      // A block of columns gets each column's operations in its order: the same bits as the
+      // columns solved one by one.
+      for (int c = 0; c < columns; ++c) {
+        MatrixXd single = b.col(c);
+        lu.solve(single);
+        CHECK((single.array() == x.col(c).array()).all());
+      }
+    }
   }
 }
 
