@@ -102,18 +102,18 @@ void solve_block_kernel(const double* __restrict a, const int* __restrict piv,
     for (int i = 0; i < kN; ++i) x[c][i] = b[i + c * ldb];
   for (int k = 0; k < kN; ++k)
     if (piv[k] != k)
-      for (int c = 0; c < kColumns; ++c) std::swap(x[c][k], x[c][piv[k]]);
+      for (auto& column : x) std::swap(column[k], column[piv[k]]);
   for (int j = 0; j < kN; ++j) {
     for (int i = j + 1; i < kN; ++i) {
       const double aij = a[i + j * kN];
-      for (int c = 0; c < kColumns; ++c) x[c][i] -= aij * x[c][j];
+      for (auto& column : x) column[i] -= aij * column[j];
     }
   }
   for (int j = kN - 1; j >= 0; --j) {
-    for (int c = 0; c < kColumns; ++c) x[c][j] *= inverse_pivots[j];
+    for (auto& column : x) column[j] *= inverse_pivots[j];
     for (int i = 0; i < j; ++i) {
       const double aij = a[i + j * kN];
-      for (int c = 0; c < kColumns; ++c) x[c][i] -= aij * x[c][j];
+      for (auto& column : x) column[i] -= aij * column[j];
     }
   }
   for (int c = 0; c < kColumns; ++c)
