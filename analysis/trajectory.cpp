@@ -16,15 +16,11 @@
 #include <thread>
 #include <utility>
 
+#include "analysis/shortest_double.hpp"
+
 namespace sdre {
 
 namespace {
-void append_double(std::string& out, double value) {
-  char buffer[32];
-  // Shortest representation that round-trips.
-  const auto result = std::to_chars(buffer, buffer + sizeof(buffer), value);
-  out.append(buffer, result.ptr);
-}
 
 void append_columns(std::string& out, const char* name, int count) {
   for (int i = 1; i <= count; ++i) out += std::string(",") + name + "_" + std::to_string(i);
@@ -35,30 +31,37 @@ std::size_t row_estimate(const Trajectory& t) {
   return 24 * static_cast<std::size_t>(2 * t.joints + 3 * t.tendons + 6);
 }
 
-// One sample's row of csv().
+// One sample's row of csv(), its numbers written in place at the end of `out` (grown for the
+// longest row, then cut to what was written): the shortest text that reads back as the same
+// double, as std::to_chars writes it, with write_shortest_double (analysis/shortest_double.hpp).
 void append_row(std::string& out, const TrajectorySampleView& s, bool certificate) {
-  append_double(out, s.t);
+  const auto numbers = static_cast<std::size_t>(4 + s.x.size() + s.u.size() + s.elongation.size() +
+                                                s.tension.size() + (certificate ? 3 : 0));
+  const std::size_t start = out.size();
+  out.resize(start + numbers * (kShortestDoubleChars + 1) + kShortestDoubleRoom + 16);
+  char* p = out.data() + start;
+  const auto number = [&p](double value) {
+    p = write_shortest_double(p, value);
+    *p++ = ',';
+  };
+  number(s.t);
   for (const Eigen::Map<const Eigen::VectorXd>* v : {&s.x, &s.u, &s.elongation, &s.tension}) {
-    for (Eigen::Index i = 0; i < v->size(); ++i) {
-      out += ',';
-      append_double(out, (*v)[i]);
-    }
+    for (Eigen::Index i = 0; i < v->size(); ++i) number((*v)[i]);
   }
-  for (double value : {s.lyapunov, s.solve_us}) {
-    out += ',';
-    append_double(out, value);
-  }
-  out += s.fallback ? ",1," : ",0,";
-  append_double(out, s.residual);
-  out += ',';
-  out += std::to_string(s.iterations);
+  number(s.lyapunov);
+  number(s.solve_us);
+  *p++ = s.fallback ? '1' : '0';
+  *p++ = ',';
+  number(s.residual);
+  p = std::to_chars(p, p + 12, s.iterations).ptr;
   if (certificate) {
     for (double value : {s.vdot, s.xdx, s.lambda_max}) {
-      out += ',';
-      append_double(out, value);
+      *p++ = ',';
+      p = write_shortest_double(p, value);
     }
   }
-  out += '\n';
+  *p++ = '\n';
+  out.resize(static_cast<std::size_t>(p - out.data()));
 }
 
 std::string csv_header(const Trajectory& t) {
