@@ -73,6 +73,7 @@ test-thread: deps
 	@printf '#define CATCH_CONFIG_MAIN\n#include <catch2/catch.hpp>\n' > $(BUILD)-tsan/catch_main.cpp
 	@g++ -std=c++20 -O1 -g -fsanitize=thread -DSDRE_CLI_PATH='""' -I. -I/usr/include/eigen3 \
 	  $(BUILD)-tsan/catch_main.cpp tests/analysis/trajectory_test.cpp analysis/trajectory.cpp \
+	  analysis/shortest_double.cpp \
 	  -o $(BUILD)-tsan/trajectory_test -pthread
 	@TSAN_OPTIONS=halt_on_error=1 $(BUILD)-tsan/trajectory_test "[csv]"
 
