@@ -170,10 +170,9 @@ class TrajectoryCsvStream {
   bool certificate_ = false;
   std::unique_ptr<File> file_;
   // What the writer writes, on cache lines of its own (the alignas here and on the next member):
-  // block_'s length changes with every number the writer formats, and a field of the loop's, or
-  // one of the loop's stack variables, on the same line missed the cache at nearly every sample.
-  // With last_published_ beside block_, publish() cost 0.14 ms of a 1 s run (perf, fourteenth
-  // session).
+  // block_'s length changes with every number the writer formats, and a field of the loop's on
+  // the same line missed the cache at nearly every sample. With last_published_ beside block_,
+  // publish() cost 0.14 ms of a 1 s run (perf, fourteenth session).
   alignas(64) std::string block_;
   std::size_t written_ = 0;                     // rows formatted so far; the writer's alone
   std::exception_ptr error_;                    // the writer's, read once done_
