@@ -124,7 +124,7 @@ struct Trajectory {
   TrajectorySamples samples;
   // Columns t, dq_1..dq_N, dqdot_1..dqdot_N, u_1..u_M, l_1..l_M, tension_1..tension_M, V,
   // solve_us, fallback, residual, iterations (and Vdot, xDx, lambda_max with the certificate);
-  // doubles with 17 significant digits (round trip).
+  // each double as the shortest text that reads back as the same double (write_shortest_double).
   std::string csv() const;
   // Writes csv() to `path` as write_file_atomically() does, formatted and written in blocks of
   // 64 KiB rather than built whole: a 1 s run's CSV is 0.5 MB, and a buffer that size costs its
