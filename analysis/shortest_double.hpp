@@ -1,9 +1,9 @@
 #pragma once
 // The shortest decimal that reads back as the same double, in the bytes std::to_chars(first, last,
 // value) writes (its plain overload: the shorter of fixed and scientific, fixed on a tie), with
-// 310 instead of libstdc++'s 536 instructions a number and in 0.82-0.88 of its time (the paper's
-// trajectory numbers): the CSV of a 1 s run has 24,000 numbers, which took a third of the run's
-// instructions, on the thread that must keep up with the loop (issue 4, fourteenth session).
+// about 300 instead of libstdc++'s 536 instructions a number and in 0.82-0.88 of its time (the
+// paper's trajectory numbers): the CSV of a 1 s run has 24,000 numbers, which took a third of the
+// run's instructions, on the thread that must keep up with the loop (issue 4, fourteenth session).
 //
 // The digits come from Schubfach (R. Giulietti, "The Schubfach way to render doubles", 2020):
 // three 64 x 128-bit products with a power of ten from a table of 617 (shortest_double_table.inc,

@@ -53,8 +53,9 @@ double asymmetry1(const Eigen::Ref<const Eigen::MatrixXd>& m) {
 //
 // With k known, the columns go kColumns at a time through local arrays. A column's substitution
 // is a chain of k divisions, each waiting for the one before; one column after another, in place,
-// the loop ran at about one instruction a cycle (perf, fourteenth session), while the chains of
-// different columns are independent and the CPU overlaps them. Every entry gets the same
+// RiccatiSolver::finish had 3 % of a 1 s run's instructions and 7 % of its main thread's time
+// (callgrind; perf, fourteenth session), while the chains of different columns are independent
+// and the CPU overlaps them. Every entry gets the same
 // operations in the same order as column by column, so the result is the same to the bit.
 constexpr int kColumns = 4;
 

@@ -88,8 +88,9 @@ void solve_kernel(const double* a, const int* piv, const double* inverse_pivots,
 
 // solve_kernel on kColumns right-hand sides at once, in a local array: each column's
 // substitutions are a chain of dependent multiply-subtracts, and one column after another, in
-// place, they ran at about a third of the CPU's pace (perf, fourteenth session), while the chains
-// of different columns are independent and overlap. Every entry gets solve_kernel's operations
+// place, the solves had 2.4 % of a 1 s run's instructions and 3.6 % of its main thread's time
+// (callgrind; perf, fourteenth session), while the chains of different columns are independent
+// and overlap. Every entry gets solve_kernel's operations
 // in its order: the same result to the bit.
 constexpr int kColumns = 4;
 

@@ -86,9 +86,8 @@ TEST_CASE("write_shortest_double writes std::to_chars' bytes for doubles of ever
                    1e21, 1e22, 1e23, 9007199254740992.0, 9007199254740993.0, 123456.0, 1e-4, 1e-5})
     compare(v);
   for (long k = 0; k <= 100000; ++k) compare(static_cast<double>(k) * 0.001);
-  INFO(compare.compared << " values");
+  INFO(compare.compared << " values; the first difference: " << compare.first_difference);
   CHECK(compare.first_difference.empty());
-  INFO(compare.first_difference);
   CHECK(compare.compared > 800000);
 }
 

@@ -97,7 +97,7 @@ TEST_CASE("controllers: every warm start converges to the same X; extrapolation 
   struct Start {
     const char* name;
     sdre::WarmStart warm_start;
-    int order;
+    int degree;
   };
   const Start starts[] = {{"none", sdre::WarmStart::kNone, 3},
                           {"previous", sdre::WarmStart::kPrevious, 3},
@@ -108,7 +108,7 @@ TEST_CASE("controllers: every warm start converges to the same X; extrapolation 
   for (const Start& start : starts) {
     sdre::SdreControllerSettings settings;
     settings.warm_start = start.warm_start;
-    settings.extrapolation_degree = start.order;
+    settings.extrapolation_degree = start.degree;
     sdre::SdreController controller(model, q, r, "newton-kleinman", settings);
     double worst = 0.0;
     int count = 0;
@@ -167,12 +167,12 @@ TEST_CASE("controllers: the extrapolation's degree is checked", "[controller]") 
   const sdre::BilinearModel model = paper_model();
   const Eigen::MatrixXd q = 1e-3 * Eigen::MatrixXd::Identity(4, 4);
   const Eigen::MatrixXd r = 10 * Eigen::MatrixXd::Identity(6, 6);
-  for (const int order : {0, 4}) {
+  for (const int degree : {0, 4}) {
     sdre::SdreControllerSettings settings;
-    settings.extrapolation_degree = order;
+    settings.extrapolation_degree = degree;
     CHECK_THROWS_WITH(
         sdre::SdreController(model, q, r, "newton-kleinman", settings),
-        Catch::Contains("extrapolation_degree: expected 1, 2 or 3, got " + std::to_string(order)));
+        Catch::Contains("extrapolation_degree: expected 1, 2 or 3, got " + std::to_string(degree)));
   }
 }
 
