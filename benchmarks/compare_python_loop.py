@@ -5,7 +5,11 @@ same loop in Python (benchmarks/python_sdre_loop.py: SciPy's CARE at every sampl
 two integrators is paired with its Python counterpart: CVODE (the default) with solve_ivp RK45 at
 the same tolerances, and the exact zero-order-hold step (`plant: {integrator: exact}`) with the
 same step through scipy.linalg.expm. The exact hold against RK45 is reported too
-("exact_hold_vs_python_rk45"): the comparison of earlier sessions. All are timed in this one
+("exact_hold_vs_python_rk45"): the comparison of earlier sessions. Python's loop is timed twice:
+bare (it records nothing and writes nothing, the comparison of the sessions before the fifteenth),
+and with --out, where it also records and writes what `sdre run` writes, worked out over all
+samples at once after the loop ("cvode_same_outputs", "exact_hold_same_outputs": the two programs
+doing the same job; tests/experiments/reference_loop_test.cpp checks that the files agree). All are timed in this one
 script, alternating, so they see the same machine load. Prints the medians, the ratios and sdre's
 per-sample cost split; also the sample loops alone (each program's own loop timer), the largest
 joint-angle gaps between the loops over the whole run (sdre's exact hold against Python's: the
@@ -82,16 +86,21 @@ with tempfile.TemporaryDirectory() as work:
 
     runs = {"sdre": [], "exact": []}
     baseline_runs = {"sdre": [], "exact": []}
-    # Python's end to end and its loop alone, per integrator.
-    py = {"rk45": [], "exact": []}
-    py_loop = {"rk45": [], "exact": []}
-    py_cpu = {"rk45": [], "exact": []}  # the CPU each run's loop ended on
-    def python_run(integrator):
+    # Python's end to end and its loop alone, per integrator; "-outputs": with --out, the loop
+    # also records and writes what `sdre run` writes (trajectory.csv's columns, summary.json's
+    # metrics), so that the two programs do the same job.
+    variants = ["rk45", "exact", "rk45-outputs", "exact-outputs"]
+    py = {v: [] for v in variants}
+    py_loop = {v: [] for v in variants}
+    py_cpu = {v: [] for v in variants}  # the CPU each run's loop ended on
+    def python_run(variant):
+        integrator, outputs = variant.split("-")[0], variant.endswith("-outputs")
         seconds, out = timed(["/usr/bin/python3", str(root / "benchmarks/python_sdre_loop.py"),
-                              str(work / "model.json"), "--integrator", integrator])
-        py[integrator].append(seconds)
-        py_loop[integrator].append(json.loads(out)["seconds"])
-        py_cpu[integrator].append(json.loads(out)["cpu"])
+                              str(work / "model.json"), "--integrator", integrator]
+                             + (["--out", str(work / f"python-{variant}")] if outputs else []))
+        py[variant].append(seconds)
+        py_loop[variant].append(json.loads(out)["seconds"])
+        py_cpu[variant].append(json.loads(out)["cpu"])
 
     # One repeat runs every program once, in an order drawn afresh for each repeat (seeded): here
     # a process started 30-150 ms after a large one (Python) has exited took up to 1 ms longer to
@@ -102,7 +111,7 @@ with tempfile.TemporaryDirectory() as work:
     if baseline:
         jobs += [lambda repeat, name=name: baseline_runs[name].append(
             sdre_run(name, repeat, baseline_files)) for name in runs]
-    jobs += [lambda repeat, integrator=integrator: python_run(integrator) for integrator in py]
+    jobs += [lambda repeat, variant=variant: python_run(variant) for variant in py]
     order = random.Random(2015)
     for repeat in range(a.repeats):
         for job in order.sample(jobs, len(jobs)):
@@ -149,7 +158,7 @@ with tempfile.TemporaryDirectory() as work:
 
     # The trajectories compared: sdre's last runs, and an untimed Python run of each loop.
     python_dq = {}
-    for integrator in py:
+    for integrator in ("rk45", "exact"):
         path = work / f"python-{integrator}.csv"
         subprocess.run(["/usr/bin/python3", str(root / "benchmarks/python_sdre_loop.py"),
                         str(work / "model.json"), "--integrator", integrator, "--trajectory",
@@ -174,6 +183,8 @@ with tempfile.TemporaryDirectory() as work:
         "cvode": report("sdre", "rk45"),
         "exact_hold": report("exact", "exact"),
         "exact_hold_vs_python_rk45": report("exact", "rk45"),
+        "cvode_same_outputs": report("sdre", "rk45-outputs"),
+        "exact_hold_same_outputs": report("exact", "exact-outputs"),
     }
     if baseline:
         result["baseline"] = {
@@ -184,5 +195,7 @@ with tempfile.TemporaryDirectory() as work:
             "cvode": report("sdre", "rk45", baseline_runs),
             "exact_hold": report("exact", "exact", baseline_runs),
             "exact_hold_vs_python_rk45": report("exact", "rk45", baseline_runs),
+            "cvode_same_outputs": report("sdre", "rk45-outputs", baseline_runs),
+            "exact_hold_same_outputs": report("exact", "exact-outputs", baseline_runs),
         }
     print(json.dumps(result, indent=2))

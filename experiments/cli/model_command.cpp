@@ -60,6 +60,16 @@ void run_model(const ModelOptions& options) {
   }
   nlohmann::json f = nlohmann::json::array();
   for (const auto& fi : model.f()) f.push_back(matrix_to_json(fi));
+  const ArmParameters& p = arm.parameters();
+  const NstCurveSettings& nst = arm.nst().settings();
+  // The tendons' kinematics (eq. 18: l = J_t q + R_a theta) and the NST curve, so that a program
+  // reading this file can give the elongations and tensions of any state and motor angles.
+  const nlohmann::json tendons = {{"jacobian", matrix_to_json(p.tendon_jacobian)},
+                                  {"motor_pulley_radii", vector_to_json(p.motor_pulley_radii)},
+                                  {"nst",
+                                   {{"coefficients", nst.coefficients},
+                                    {"fitted_range", {nst.fit_min, nst.fit_max}},
+                                    {"out_of_range", to_string(nst.policy)}}}};
   const nlohmann::json out = {{"arm", file.name},
                               {"operating_point",
                                {{"q", vector_to_json(op.q)},
@@ -69,7 +79,8 @@ void run_model(const ModelOptions& options) {
                                 {"stiffness", vector_to_json(op.stiffness)}}},
                               {"A", matrix_to_json(model.a())},
                               {"E", matrix_to_json(model.e())},
-                              {"F", f}};
+                              {"F", f},
+                              {"tendons", tendons}};
   std::cout << out.dump(2) << "\n";
 }
 

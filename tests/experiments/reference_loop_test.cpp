@@ -1,10 +1,14 @@
 // The sampled-data loop against an independent implementation: SciPy's CARE solver and a
 // fine-step Runge–Kutta integration (tests/reference/sampled_data_loop.py), on the bilinear plant
 // of the paper's section 5 (Δq2(0) = −90°, 1 ms samples, 1 s). And the trajectory must not depend
-// on the Riccati backend.
+// on the Riccati backend. And the Python loop of the speed comparison
+// (benchmarks/python_sdre_loop.py --out) does the job of `sdre run`: the same trajectory.csv and
+// summary.json, worked out independently.
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "experiments/experiment_runner.hpp"
@@ -26,6 +30,32 @@ std::vector<std::vector<double>> read_csv_rows(const std::string& text) {
     rows.push_back(std::move(row));
   }
   return rows;
+}
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// A CSV file as its header and its columns by name.
+struct CsvColumns {
+  std::vector<std::string> names;
+  std::map<std::string, std::vector<double>> columns;
+};
+
+CsvColumns read_csv_columns(const std::string& text) {
+  CsvColumns csv;
+  std::istringstream in(text);
+  std::string line, cell;
+  std::getline(in, line);
+  for (std::istringstream header(line); std::getline(header, cell, ',');) csv.names.push_back(cell);
+  for (const auto& row : read_csv_rows(text)) {
+    REQUIRE(row.size() == csv.names.size());
+    for (std::size_t i = 0; i < row.size(); ++i) csv.columns[csv.names[i]].push_back(row[i]);
+  }
+  return csv;
 }
 
 sdre::ExperimentConfig paper_on_bilinear_plant(const sdre::test::TempDir& dir) {
@@ -123,4 +153,75 @@ TEST_CASE("plant integrator 'exact' is for affine plants only", "[experiment-fil
   CHECK_THROWS_WITH(
       sdre::load_experiment_file(dir.write("e.yaml", text)),
       Catch::Contains("plant.integrator") && Catch::Contains("only the bilinear and linear"));
+}
+
+TEST_CASE("the Python loop of the speed comparison writes what sdre run writes",
+          "[runner][reference][cli]") {
+  // Issue 4's speed target compares `sdre run` end to end with the same loop in Python; with
+  // --out that loop also records and writes sdre's outputs. Both use the exact zero-order-hold
+  // step, so they follow one trajectory to roundoff, and every column and metric must agree:
+  // the elongations (eq. 18), the NST tensions with slack and the end-slope beyond the fit, V,
+  // the settling time, IAE, ITAE, overshoot and the counts, each implemented twice.
+  const sdre::test::TempDir dir;
+  const std::string arm = sdre::test::source_path("data/arms/nakayama2015-printed.yaml");
+  const std::string experiment = dir.write(
+      "e.yaml", "arm: " + arm +
+                    "\nscenario: {q_target_deg: [-45, 90], q_initial_deg: [-45, 0], duration: 1.0,"
+                    " sample_time: 0.001}\nplant: {model: bilinear, integrator: exact}\n"
+                    "controllers:\n"
+                    "  - {name: SDRE, kind: sdre, backend: newton-kleinman, Q: 0.001, R: 10}\n");
+  REQUIRE(sdre::test::run_sdre("run " + experiment + " --out " + dir.path("sdre") +
+                               " --no-report --quiet")
+              .exit_code == 0);
+  const auto model = sdre::test::run_sdre("model --json " + arm);
+  REQUIRE(model.exit_code == 0);
+  const std::string command = std::string(SDRE_SYSTEM_PYTHON) + " " +
+                              sdre::test::source_path("benchmarks/python_sdre_loop.py") + " " +
+                              dir.write("model.json", model.output) + " --integrator exact --out " +
+                              dir.path("python") + " > " + dir.path("python.log");
+  REQUIRE(std::system(command.c_str()) == 0);
+
+  const CsvColumns ours = read_csv_columns(read_file(dir.path("sdre/SDRE/trajectory.csv")));
+  const CsvColumns theirs = read_csv_columns(read_file(dir.path("python/trajectory.csv")));
+  // sdre's columns in sdre's order; SciPy's direct solver has no `iterations`.
+  std::vector<std::string> expected_names = ours.names;
+  std::erase(expected_names, "iterations");
+  CHECK(theirs.names == expected_names);
+  REQUIRE(theirs.columns.at("t").size() == 1001);
+  REQUIRE(ours.columns.at("t").size() == 1001);
+  for (const std::string& name : theirs.names) {
+    if (name == "solve_us" || name == "residual") continue;  // timings; two solvers' roundoff
+    const auto& a = ours.columns.at(name);
+    const auto& b = theirs.columns.at(name);
+    double scale = 0.0, gap = 0.0;
+    for (std::size_t k = 0; k < a.size(); ++k) {
+      scale = std::max(scale, std::abs(a[k]));
+      gap = std::max(gap, std::abs(a[k] - b[k]));
+    }
+    INFO(name << ": largest gap " << gap << " against a largest value of " << scale);
+    CHECK(gap <= 1e-10 * std::max(scale, 1e-300));
+  }
+  for (const auto* csv : {&ours, &theirs}) {
+    CHECK(*std::max_element(csv->columns.at("residual").begin(),
+                            csv->columns.at("residual").end()) < 1e-14);
+  }
+
+  const auto summary = nlohmann::json::parse(read_file(dir.path("sdre/summary.json")));
+  const auto reference = nlohmann::json::parse(read_file(dir.path("python/summary.json")));
+  const auto& a = summary["controllers"][0]["metrics"];
+  const auto& b = reference["controllers"][0]["metrics"];
+  for (const char* key : {"settling_time_s", "iae", "itae", "overshoot_deg", "peak_tension_N",
+                          "min_elongation_m", "max_elongation_m"}) {
+    INFO(key << ": sdre " << a[key] << ", Python " << b[key]);
+    CHECK(a[key].get<double>() == Approx(b[key].get<double>()).epsilon(1e-10));
+  }
+  for (const char* key : {"slack_samples", "out_of_range_samples"}) {
+    INFO(key);
+    CHECK(a[key] == b[key]);
+  }
+  // Not vacuous: the run goes slack, leaves the NST's fitted range and settles.
+  CHECK(b["slack_samples"].get<int>() > 0);
+  CHECK(b["out_of_range_samples"].get<int>() > 0);
+  CHECK(b["settling_time_s"].get<double>() > 0.1);
+  CHECK(reference["controllers"][0]["solver"]["fallbacks"] == 0);
 }
