@@ -1,0 +1,68 @@
+#!/usr/bin/python3
+"""How much of an `sdre run`'s wall time is the machine's state rather than sdre: the issue-4 run
+(1 s, bilinear plant, exact hold, no report), timed as compare_python_loop.py times it, after each
+of these, in a shuffled order every repeat:
+  back-to-back   right after another `sdre run`
+  sleep-0.05     50 ms idle
+  sleep-0.2      0.2 s idle
+  spin-0.6       0.6 s of CPU-bound Python in this process (what a Python loop run leaves behind)
+and, after the same states, /bin/true: a process that does nothing, for what every process pays.
+Prints the medians [ms]. On this project's machines (benchmarks/README.md, fifteenth session) a
+run right after another took 4.5 ms and one after 0.2 s idle or a 0.6 s spin 5.5-5.7 ms: in the
+loop comparison every sdre run follows a Python run, so it is always the slow case.
+
+usage: machine_state_probe.py [BUILD_DIR] [--repeats N]
+"""
+import argparse
+import pathlib
+import random
+import statistics
+import subprocess
+import tempfile
+import time
+
+root = pathlib.Path(__file__).resolve().parent.parent
+p = argparse.ArgumentParser()
+p.add_argument("build", nargs="?", default="build")
+p.add_argument("--repeats", type=int, default=15)
+a = p.parse_args()
+if a.repeats < 1:
+    p.error("--repeats: expected 1 or more")
+sdre = pathlib.Path(a.build).resolve() / "bin" / "sdre"
+if not sdre.exists():
+    p.error(f"{sdre}: not built (make build)")
+
+with tempfile.TemporaryDirectory() as work:
+    work = pathlib.Path(work)
+    text = (root / "experiments/nakayama2015/bilinear-plant.yaml").read_text()
+    text = text.replace("arm: ../../", f"arm: {root}/")
+    text = "\n".join(line for line in text.splitlines() if "name: LQR" not in line) + "\n"
+    text = text.replace("plant: {model: bilinear,", "plant: {model: bilinear, integrator: exact,")
+    (work / "exact.yaml").write_text(text)
+    run = [str(sdre), "run", str(work / "exact.yaml"), "--out", str(work / "out"), "--force",
+           "--no-report", "--quiet"]
+    programs = {"sdre run": run, "/bin/true": ["/bin/true"]}
+
+    def timed(command):
+        start = time.perf_counter()
+        subprocess.run(command, check=True, capture_output=True)
+        return time.perf_counter() - start
+
+    def spin(seconds):
+        until = time.perf_counter() + seconds
+        while time.perf_counter() < until:
+            pass
+
+    states = {"back-to-back": lambda: timed(run), "sleep-0.05": lambda: time.sleep(0.05),
+              "sleep-0.2": lambda: time.sleep(0.2), "spin-0.6": lambda: spin(0.6)}
+    times = {(state, program): [] for state in states for program in programs}
+    order = random.Random(2015)
+    for _ in range(a.repeats):
+        for state, program in order.sample(list(times), len(times)):
+            states[state]()
+            times[(state, program)].append(timed(programs[program]))
+    print(f"{'after':<14} " + " ".join(f"{program:>10}" for program in programs) + "   [ms, medians of "
+          f"{a.repeats}]")
+    for state in states:
+        print(f"{state:<14} " + " ".join(f"{1e3 * statistics.median(times[(state, program)]):>10.3f}"
+                                         for program in programs))
