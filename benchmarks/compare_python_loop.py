@@ -1,24 +1,24 @@
 #!/usr/bin/python3
-"""The issue-4 speed target: the paper's 1 s SDRE run (1,001 samples) on the bilinear plant, end
-to end through `sdre run` (process start, YAML, loop, CSV and JSON out; no report), against the
-same loop in Python (benchmarks/python_sdre_loop.py: SciPy's CARE at every sample). Each of sdre's
-two integrators is paired with its Python counterpart: CVODE (the default) with solve_ivp RK45 at
-the same tolerances, and the exact zero-order-hold step (`plant: {integrator: exact}`) with the
-same step through scipy.linalg.expm. The exact hold against RK45 is reported too
+"""The issue-4 speed target: the paper's 1 s SDRE run (1,001 samples) on the bilinear plant, end to
+end through `sdre run` (process start, YAML, loop, CSV and JSON out; no report), against the same
+loop in Python (benchmarks/python_sdre_loop.py: SciPy's CARE at every sample). Each of sdre's two
+integrators is paired with its Python counterpart: CVODE (the default) with solve_ivp RK45 at the
+same tolerances, and the exact zero-order-hold step (`plant: {integrator: exact}`) with the same
+step through scipy.linalg.expm. The exact hold against RK45 is reported too
 ("exact_hold_vs_python_rk45"): the comparison of earlier sessions. Python's loop is timed twice:
 bare (it records nothing and writes nothing, the comparison of the sessions before the fifteenth),
 and with --out, where it also records and writes what `sdre run` writes, worked out over all
 samples at once after the loop ("cvode_same_outputs", "exact_hold_same_outputs": the two programs
-doing the same job; tests/experiments/reference_loop_test.cpp checks that the files agree). All are timed in this one
-script, alternating, so they see the same machine load. Prints the medians, the ratios and sdre's
-per-sample cost split; also the sample loops alone (each program's own loop timer), the largest
-joint-angle gaps between the loops over the whole run (sdre's exact hold against Python's: the
-same discretisation, they agree to roundoff; and each adaptive loop against its program's exact
-hold, which is the sampled-data loop's exact solution: what the tolerances buy), and
-`sdre --version` (the process start, and in the static program also its first C++ exception:
-CLI11 throws to report the version; benchmarks/README.md, seventh session). With --baseline
-OTHER_BUILD_DIR, that build's `sdre` is timed in the same alternation too and reported under
-"baseline", against the same Python medians.
+doing the same job; tests/experiments/reference_loop_test.cpp checks that the files agree). All are
+timed in this one script, alternating, so they see the same machine load. Prints the medians, the
+ratios and sdre's per-sample cost split; also the sample loops alone (each program's own loop
+timer), the largest joint-angle gaps between the loops over the whole run (sdre's exact hold
+against Python's: the same discretisation, they agree to roundoff; and each adaptive loop against
+its program's exact hold, which is the sampled-data loop's exact solution: what the tolerances
+buy), and `sdre --version` (the process start, and in the static program also its first C++
+exception: CLI11 throws to report the version; benchmarks/README.md, seventh session). With
+--baseline OTHER_BUILD_DIR, that build's `sdre` is timed in the same alternation too and reported
+under "baseline", against the same Python medians.
 
 Each program is run from --copies fresh copies of its file, in turn (default 4; 1: the build's
 own file). On these machines the same bytes run from two files differed by up to 9 % in wall

@@ -61,8 +61,8 @@ with tempfile.TemporaryDirectory() as work:
         for state, program in order.sample(list(times), len(times)):
             states[state]()
             times[(state, program)].append(timed(programs[program]))
-    print(f"{'after':<14} " + " ".join(f"{program:>10}" for program in programs) + "   [ms, medians of "
-          f"{a.repeats}]")
+    print(f"{'after':<14} " + " ".join(f"{program:>10}" for program in programs)
+          + f"   [ms, medians of {a.repeats}]")
     for state in states:
-        print(f"{state:<14} " + " ".join(f"{1e3 * statistics.median(times[(state, program)]):>10.3f}"
-                                         for program in programs))
+        medians = [1e3 * statistics.median(times[(state, program)]) for program in programs]
+        print(f"{state:<14} " + " ".join(f"{median:>10.3f}" for median in medians))

@@ -6,15 +6,15 @@ zero-order-hold interval either SciPy's solve_ivp (RK45, rtol 1e-8, atol 1e-10: 
 `plant: {integrator: exact}`: with u held the plant is x' = M x + c, M = A + [F_1 u ... F_n u],
 c = E u, and [x(T); 1] = expm([[M, c], [0, 0]] T) [x(0); 1] (scipy.linalg.expm).
 
-With --out DIR it also does the rest of what `sdre run` does, as a researcher would in Python, so
-that the two programs do the same job end to end: at every sample it records the row of sdre's
-trajectory.csv (t, dq, dqdot, u, the elongations l = J_t q + R_a theta (eq. 18) and the NST
-tensions, V = x^T X x, solve_us, fallback, the CARE residual as sdre normalises it), and at the
-end writes DIR/trajectory.csv (the same columns but sdre's `iterations`, which SciPy's direct
-solver has not; doubles by repr, which round-trips) and DIR/summary.json with the metrics and
-solver statistics of sdre's summary.json, defined as analysis/run_metrics.cpp and
-analysis/metrics.cpp define them. The tendons and the NST curve come from the model file
-(`sdre model --json`).
+With --out DIR it also does the rest of what `sdre run` does, as a researcher would in NumPy, so
+that the two programs do the same job end to end: the loop keeps x, u, X(x), B(x) and the solve's
+time at every sample, and after it the rows of sdre's trajectory.csv are worked out over all
+samples at once (t, dq, dqdot, u, the elongations l = J_t q + R_a theta (eq. 18) and the NST
+tensions, V = x^T X x, solve_us, fallback, the CARE residual as sdre normalises it) and written
+to DIR/trajectory.csv (the same columns but sdre's `iterations`, which SciPy's direct solver has
+not; doubles by repr, which round-trips), with DIR/summary.json holding the metrics and solver
+statistics of sdre's summary.json as analysis/run_metrics.cpp and analysis/metrics.cpp define
+them. The tendons and the NST curve come from the model file (`sdre model --json`).
 
 usage: python_sdre_loop.py MODEL.json [--duration 1.0] [--sample-time 0.001] [--integrator rk45|exact]
                            [--trajectory CSV] [--out DIR] [--settling-band 0.02]
@@ -68,8 +68,8 @@ def care_residual(A, G, Q, X):
     return norm(A.T @ X + X @ A - X @ G @ X + Q) / (norm(Q) + 2 * norm(A) * nx + nx * nx * norm(G))
 
 
-def write_outputs(folder, model, Q, Rinv, sample_time, band, states, inputs, riccati, input_matrices,
-                  solve_us):
+def write_outputs(folder, model, Q, Rinv, sample_time, band, states, inputs, riccati,
+                  input_matrices, solve_us):
     """trajectory.csv and summary.json from what the loop kept at every sample (x, u, X(x), B(x)
     and the solve's time), worked out over all samples at once, with the definitions of
     analysis/run_metrics.cpp and analysis/metrics.cpp."""
@@ -87,15 +87,17 @@ def write_outputs(folder, model, Q, Rinv, sample_time, band, states, inputs, ric
     V = np.einsum("ki,kij,kj->k", x, X, x)
     residual = care_residual(np.array(model["A"]), Bx @ Rinv @ Bx.transpose(0, 2, 1), Q, X)
     rows = np.column_stack([t, x, u, l, tension, V, solve_us, np.zeros(samples), residual])
-    names = (["t"] + [f"dq_{i + 1}" for i in range(joints)] + [f"dqdot_{i + 1}" for i in range(joints)]
-             + [f"u_{i + 1}" for i in range(m)] + [f"l_{i + 1}" for i in range(m)]
+    names = (["t"] + [f"dq_{i + 1}" for i in range(joints)]
+             + [f"dqdot_{i + 1}" for i in range(joints)] + [f"u_{i + 1}" for i in range(m)] + [f"l_{i + 1}" for i in range(m)]
              + [f"tension_{i + 1}" for i in range(m)] + ["V", "solve_us", "fallback", "residual"])
     with open(folder / "trajectory.csv", "w") as f:
         f.write(",".join(names) + "\n")
         f.writelines(",".join(map(repr, row)) + "\n" for row in rows.tolist())
     error = np.abs(e).max(axis=1)
     beyond = np.nonzero(error > band * error[0])[0]
-    settled = t[0] if beyond.size == 0 else (t[beyond[-1] + 1] if beyond[-1] + 1 < samples else None)
+    # Settled from the sample after the last one outside the band; never, if that is the last.
+    last = beyond[-1] if beyond.size else -1
+    settled = t[last + 1] if last + 1 < samples else None
     weights = np.abs(e).sum(axis=1)
     dt = np.diff(t)
     overshoot = max([np.max(-np.sign(e[0, j]) * e[:, j]) for j in range(joints) if e[0, j] != 0.0],
@@ -110,7 +112,8 @@ def write_outputs(folder, model, Q, Rinv, sample_time, band, states, inputs, ric
                "slack_samples": int(slack.any(axis=1).sum()),
                "out_of_range_samples": int(outside.any(axis=1).sum())}
     solver = {"backend": "scipy.linalg.solve_continuous_are", "solves": int(times.size),
-              "median_us": float(np.quantile(times, 0.5)), "p99_us": float(np.quantile(times, 0.99)),
+              "median_us": float(np.quantile(times, 0.5)),
+              "p99_us": float(np.quantile(times, 0.99)),
               "max_residual": float(residual.max()), "fallbacks": 0}
     summary = {"controllers": [{"name": "SDRE", "kind": "sdre", "samples": samples,
                                 "metrics": metrics, "solver": solver}]}
@@ -124,7 +127,8 @@ def main():
     p.add_argument("--sample-time", type=float, default=1e-3)
     p.add_argument("--integrator", choices=["rk45", "exact"], default="rk45")
     p.add_argument("--trajectory", help="write dq at every sample to this CSV file")
-    p.add_argument("--out", help="write trajectory.csv and summary.json, as `sdre run`, to this folder")
+    p.add_argument("--out",
+                   help="write trajectory.csv and summary.json, as `sdre run`, to this folder")
     p.add_argument("--settling-band", type=float, default=0.02)
     a = p.parse_args()
     with open(a.model) as f:
