@@ -131,8 +131,14 @@ def main():
                    help="write trajectory.csv and summary.json, as `sdre run`, to this folder")
     p.add_argument("--settling-band", type=float, default=0.02)
     a = p.parse_args()
-    with open(a.model) as f:
-        m = json.load(f)
+    try:
+        with open(a.model) as f:
+            m = json.load(f)
+    except (OSError, ValueError) as e:
+        p.error(f"{a.model}: expected the JSON of `sdre model --json`: {e}")
+    if a.out and "tendons" not in m:
+        p.error(f"{a.model}: --out needs the model's 'tendons' (J_t, R_a and the NST curve), which "
+                "a current `sdre model --json` prints; rerun it")
     A, E = np.array(m["A"]), np.array(m["E"])
     F = [np.array(fi) for fi in m["F"]]
     n, k = E.shape
