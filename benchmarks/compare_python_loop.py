@@ -38,6 +38,8 @@ import subprocess
 import tempfile
 import time
 
+from issue4_experiment import write_experiments
+
 root = pathlib.Path(__file__).resolve().parent.parent
 p = argparse.ArgumentParser()
 p.add_argument("build", nargs="?", default="build")
@@ -52,12 +54,7 @@ baseline = str(pathlib.Path(a.baseline).resolve() / "bin" / "sdre") if a.baselin
 
 with tempfile.TemporaryDirectory() as work:
     work = pathlib.Path(work)
-    text = (root / "experiments/nakayama2015/bilinear-plant.yaml").read_text()
-    text = text.replace("arm: ../../", f"arm: {root}/")
-    text = "\n".join(line for line in text.splitlines() if "name: LQR" not in line) + "\n"
-    (work / "sdre.yaml").write_text(text)
-    # The same experiment with the exact zero-order-hold step instead of CVODE.
-    (work / "exact.yaml").write_text(text.replace("plant: {model: bilinear,", "plant: {model: bilinear, integrator: exact,"))
+    write_experiments(work)  # sdre.yaml (CVODE) and exact.yaml (the exact hold)
     def copies(program, label):
         """The program's own file (--copies 1) or that many fresh copies of it."""
         if a.copies == 1:

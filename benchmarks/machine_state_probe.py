@@ -7,9 +7,10 @@ of these, in a shuffled order every repeat:
   sleep-0.2      0.2 s idle
   spin-0.6       0.6 s of CPU-bound Python in this process (what a Python loop run leaves behind)
 and, after the same states, /bin/true: a process that does nothing, for what every process pays.
-Prints the medians [ms]. On this project's machines (benchmarks/README.md, fifteenth session) a
-run right after another took 4.5 ms and one after 0.2 s idle or a 0.6 s spin 5.5-5.7 ms: in the
-loop comparison every sdre run follows a Python run, so it is always the slow case.
+Prints the medians [ms]. On this project's machines (benchmarks/README.md, fifteenth session,
+--repeats 12) a run right after another took 4.94 ms, one after 0.2 s idle 5.38 ms and one after
+the spin 5.62 ms, and /bin/true 1.82, 2.35 and 2.40 ms: in the loop comparison every sdre run
+follows a Python run, so it is always the slow case.
 
 usage: machine_state_probe.py [BUILD_DIR] [--repeats N]
 """
@@ -21,7 +22,8 @@ import subprocess
 import tempfile
 import time
 
-root = pathlib.Path(__file__).resolve().parent.parent
+from issue4_experiment import write_experiments
+
 p = argparse.ArgumentParser()
 p.add_argument("build", nargs="?", default="build")
 p.add_argument("--repeats", type=int, default=15)
@@ -34,13 +36,9 @@ if not sdre.exists():
 
 with tempfile.TemporaryDirectory() as work:
     work = pathlib.Path(work)
-    text = (root / "experiments/nakayama2015/bilinear-plant.yaml").read_text()
-    text = text.replace("arm: ../../", f"arm: {root}/")
-    text = "\n".join(line for line in text.splitlines() if "name: LQR" not in line) + "\n"
-    text = text.replace("plant: {model: bilinear,", "plant: {model: bilinear, integrator: exact,")
-    (work / "exact.yaml").write_text(text)
-    run = [str(sdre), "run", str(work / "exact.yaml"), "--out", str(work / "out"), "--force",
-           "--no-report", "--quiet"]
+    _, exact = write_experiments(work)
+    run = [str(sdre), "run", str(exact), "--out", str(work / "out"), "--force", "--no-report",
+           "--quiet"]
     programs = {"sdre run": run, "/bin/true": ["/bin/true"]}
 
     def timed(command):
