@@ -14,7 +14,6 @@ follows a Python run, so it is always the slow case.
 
 usage: machine_state_probe.py [BUILD_DIR] [--repeats N]
 """
-import argparse
 import pathlib
 import random
 import statistics
@@ -22,17 +21,10 @@ import subprocess
 import tempfile
 import time
 
-from issue4_experiment import write_experiments
+from issue4_experiment import argument_parser, parse_with_sdre, write_experiments
 
-p = argparse.ArgumentParser()
-p.add_argument("build", nargs="?", default="build")
-p.add_argument("--repeats", type=int, default=15)
-a = p.parse_args()
-if a.repeats < 1:
-    p.error("--repeats: expected 1 or more")
-sdre = pathlib.Path(a.build).resolve() / "bin" / "sdre"
-if not sdre.exists():
-    p.error(f"{sdre}: not built (make build)")
+p = argument_parser(default_repeats=15)
+a, sdre = parse_with_sdre(p)
 
 with tempfile.TemporaryDirectory() as work:
     work = pathlib.Path(work)
