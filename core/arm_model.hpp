@@ -70,8 +70,9 @@ struct ArmDynamicsWorkspace {
 class ArmModel {
  public:
   // Validates sizes and signs (throws std::invalid_argument naming the parameter): N ≥ 1 link,
-  // positive masses/inertias/lengths, D N×N, J_t M×N with M > N and rank N, R_a positive, M
-  // entries.
+  // positive masses and lengths, non-negative inertias and centre-of-mass distances with each
+  // link's inertia about its joint I + m c² positive, D N×N, J_t M×N with M > N and rank N, R_a
+  // positive, M entries.
   explicit ArmModel(ArmParameters parameters);
 
   int joints() const { return static_cast<int>(parameters_.links.size()); }

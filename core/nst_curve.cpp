@@ -67,6 +67,14 @@ NstCurve::NstCurve(NstCurveSettings settings) : settings_(std::move(settings)) {
   // pieces on which p is monotone; on none may max(0, p) fall by more than 1e-9 of the tension
   // scale (that allows rounding, not a real decrease).
   slope_coefficients_ = polynomial_derivative(c);
+  if (!std::isfinite(polynomial(settings_.fit_max)) ||
+      !std::isfinite(polynomial_slope(settings_.fit_max))) {
+    std::ostringstream msg;
+    msg << "NST curve: the polynomial overflows at the end of the fitted range, l = "
+        << settings_.fit_max << " m (f_t = " << polynomial(settings_.fit_max)
+        << " N); expected a range of elongations the fit is for";
+    throw std::invalid_argument(msg.str());
+  }
   std::vector<double> ends =
       polynomial_sign_changes(slope_coefficients_, settings_.fit_min, settings_.fit_max);
   ends.insert(ends.begin(), settings_.fit_min);
@@ -82,22 +90,52 @@ NstCurve::NstCurve(NstCurveSettings settings) : settings_(std::move(settings)) {
       throw std::invalid_argument(msg.str());
     }
   }
+  // Below a fit that starts above 0, the end-slope line must not carry tension at l = 0, where a
+  // slack tendon has none: it would make the tension jump there.
+  if (settings_.policy == OutOfRangePolicy::kEndSlope && settings_.fit_min > 0.0) {
+    const TensionSample at_min = evaluate_polynomial(settings_.fit_min, TendonRegime::kInRange);
+    const double at_zero = at_min.tension - at_min.stiffness * settings_.fit_min;
+    if (at_zero > 1e-9 * scale) {
+      std::ostringstream msg;
+      msg << "NST curve: below the fitted range [" << settings_.fit_min << ", " << settings_.fit_max
+          << "] m the end-slope policy continues the line through f_t = " << at_min.tension
+          << " N with slope " << at_min.stiffness << " N/m, which is " << at_zero
+          << " N at l = 0: the tension would jump at l = 0, where eq. 19 needs f_t(0) = 0; fit the "
+             "curve from 0, or use out_of_range: polynomial";
+      throw std::invalid_argument(msg.str());
+    }
+  }
   find_kinks();
 }
 
 void NstCurve::find_kinks() {
-  // Where max(0, p) switches between 0 and p: the sign changes of p on (1e-9 fit_max, fit_max)
-  // (p(0) may be a rounding away from 0); plus 0 itself when the tension rises from l = 0 at once.
+  // Where the tension switches between 0 and the polynomial: the sign changes of p where p is
+  // what is evaluated.
   const double hi = settings_.fit_max;
-  const double lo = hi * 1e-9;
-  if (polynomial(lo) > 0.0 || polynomial_slope(0.0) > 0.0) kinks_.push_back(0.0);
-  const std::vector<double> changes = polynomial_sign_changes(settings_.coefficients, lo, hi);
-  kinks_.insert(kinks_.end(), changes.begin(), changes.end());
+  const bool line_below = settings_.policy == OutOfRangePolicy::kEndSlope && settings_.fit_min > 0;
+  if (line_below) {
+    // Below the fit the tension is the end-slope line, zero or less at l = 0 (the constructor):
+    // it leaves zero where it crosses it. Inside the fit, p's own sign changes.
+    const TensionSample at_min = evaluate_polynomial(settings_.fit_min, TendonRegime::kInRange);
+    if (at_min.tension > 0.0 && at_min.stiffness > 0.0)
+      kinks_.push_back(std::max(0.0, settings_.fit_min - at_min.tension / at_min.stiffness));
+    const std::vector<double> changes =
+        polynomial_sign_changes(settings_.coefficients, settings_.fit_min, hi);
+    kinks_.insert(kinks_.end(), changes.begin(), changes.end());
+  } else {
+    // The sign changes of p on (1e-9 fit_max, fit_max) (p(0) may be a rounding away from 0), and
+    // 0 itself when the tension rises from l = 0 at once.
+    const double lo = hi * 1e-9;
+    if (polynomial(lo) > 0.0 || polynomial_slope(0.0) > 0.0) kinks_.push_back(0.0);
+    const std::vector<double> changes = polynomial_sign_changes(settings_.coefficients, lo, hi);
+    kinks_.insert(kinks_.end(), changes.begin(), changes.end());
+  }
   if (settings_.policy == OutOfRangePolicy::kEndSlope) {
     if (settings_.fit_min > 0.0) kinks_.push_back(settings_.fit_min);
     kinks_.push_back(settings_.fit_max);
   }
   std::sort(kinks_.begin(), kinks_.end());
+  kinks_.erase(std::unique(kinks_.begin(), kinks_.end()), kinks_.end());
 }
 
 double NstCurve::polynomial(double elongation) const {
@@ -148,22 +186,25 @@ double NstCurve::curvature(double elongation) const {
 }
 
 namespace {
-// Bisection on a monotone function over [lo, hi] with g(lo) < 0 <= g(hi), to rounding.
+// Bisection on a monotone function over [lo, hi] with g(lo) < 0 <= g(hi), to rounding: the
+// final bracket, across which g changes sign (where g jumps, the jump).
 template <class Function>
-double bisect(Function g, double lo, double hi) {
-  for (int i = 0; i < 200 && hi - lo > 4 * std::numeric_limits<double>::epsilon() * hi; ++i) {
+std::pair<double, double> bisect(Function g, double lo, double hi) {
+  // 2,200 halvings take any bracket of doubles down to rounding (2^2200 > 1e308 / 1e-308).
+  for (int i = 0; i < 2200 && hi - lo > 4 * std::numeric_limits<double>::epsilon() * hi; ++i) {
     const double mid = 0.5 * (lo + hi);
     (g(mid) < 0.0 ? lo : hi) = mid;
   }
-  return 0.5 * (lo + hi);
+  return {lo, hi};
 }
+double middle(std::pair<double, double> bracket) { return 0.5 * (bracket.first + bracket.second); }
 }  // namespace
 
 double NstCurve::elongation_for_tension(double tension) const {
   const double lo = settings_.fit_min;
   const double hi = settings_.fit_max;
   const double f_hi = this->tension(hi);
-  if (!(tension > 0.0) || tension > f_hi) {
+  if (!(tension > 0.0) || tension < this->tension(lo) || tension > f_hi) {
     std::ostringstream msg;
     msg << "bias tension " << tension << " N is not reached inside the NST's fitted range [" << lo
         << ", " << hi << "] m (tension there: " << this->tension(lo) << " to " << f_hi
@@ -172,7 +213,7 @@ double NstCurve::elongation_for_tension(double tension) const {
   }
   // The clipped curve is monotone on the fit (checked in the constructor): the last elongation
   // with zero tension is the start of the monotone branch.
-  return bisect([&](double l) { return this->tension(l) - tension; }, lo, hi);
+  return middle(bisect([&](double l) { return this->tension(l) - tension; }, lo, hi));
 }
 
 double NstCurve::elongation_for_stiffness(double stiffness) const {
@@ -186,7 +227,19 @@ double NstCurve::elongation_for_stiffness(double stiffness) const {
     const double l = lo + (hi - lo) * i / kGrid;
     const double g = this->stiffness(l) - stiffness;
     if (previous < 0.0 && g >= 0.0) {
-      return bisect([&](double x) { return this->stiffness(x) - stiffness; }, previous_l, l);
+      const auto [below, above] =
+          bisect([&](double x) { return this->stiffness(x) - stiffness; }, previous_l, l);
+      const double found = 0.5 * (below + above);
+      // The slope is not continuous where the tension leaves zero: a target inside that jump is
+      // bracketed by it, and reached nowhere.
+      if (std::abs(this->stiffness(found) - stiffness) > 1e-6 * stiffness) {
+        std::ostringstream msg;
+        msg << "tendon stiffness " << stiffness << " N/m is not reached on the NST: its slope "
+            << "jumps from " << this->stiffness(below) << " to " << this->stiffness(above)
+            << " N/m at l = " << found << " m, where the tension leaves zero";
+        throw std::invalid_argument(msg.str());
+      }
+      return found;
     }
     previous_l = l;
     previous = g;

@@ -46,7 +46,9 @@ struct NstCurveSettings {
 class NstCurve {
  public:
   // Validates: at least one coefficient, all finite, 0 <= fit_min < fit_max, f(0) = 0 within
-  // 1e-12 N, and max(0, f) non-decreasing on the fitted range. Throws std::invalid_argument.
+  // 1e-12 N, max(0, f) non-decreasing on the fitted range, and, for a fit from fit_min > 0 under
+  // the end-slope policy, a line below it that is not positive at l = 0 (else the tension would
+  // jump there). Throws std::invalid_argument.
   explicit NstCurve(NstCurveSettings settings);
 
   TensionSample evaluate(double elongation) const;
@@ -59,7 +61,8 @@ class NstCurve {
   // Throws std::invalid_argument if the tension is not reached inside the fit.
   double elongation_for_tension(double tension) const;
   // Elongation with f_t'(l) = stiffness on the fitted range (first crossing from the low end,
-  // where the slope is increasing). Throws std::invalid_argument if there is none.
+  // where the slope is increasing). Throws std::invalid_argument if there is none, also when the
+  // target lies inside the jump of the slope where the tension leaves zero.
   double elongation_for_stiffness(double stiffness) const;
 
   // Elongations where the tension is not smooth (sorted): where it leaves zero (0, or the end of

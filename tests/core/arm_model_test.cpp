@@ -209,6 +209,14 @@ TEST_CASE("arm: invalid parameters name what is wrong", "[arm][errors]") {
     p.links[1].mass = 0.0;
     CHECK_THROWS_WITH(ArmModel(p), Catch::Contains("links[1].mass must be positive"));
   }
+  SECTION("a link with no inertia about its joint") {
+    // com 0 and inertia 0: the last link's row of M is zero, and M singular.
+    p.links[2].com_distance = 0.0;
+    p.links[2].inertia = 0.0;
+    CHECK_THROWS_WITH(ArmModel(p), Catch::Contains("links[2] has no inertia about its joint"));
+    p.links[2].inertia = 1e-4;  // a point at the joint, but a body: fine
+    CHECK_NOTHROW(ArmModel(p));
+  }
   SECTION("damping size") {
     p.damping = Eigen::Matrix2d::Identity();
     CHECK_THROWS_WITH(ArmModel(p), Catch::Contains("damping must be 3×3, got 2×2"));

@@ -92,6 +92,70 @@ TEST_CASE("NST curve: inverse problems of the operating point", "[nst]") {
   }
 }
 
+TEST_CASE("NST curve: a fit that starts above zero, under the end-slope policy", "[nst]") {
+  // The paper's polynomial fitted over [2, 12] mm: below 2 mm the tension is the line through
+  // f(2 mm) = 1.537 N with slope 1343 N/m, which leaves zero at 0.8557 mm.
+  auto settings = paper_curve();
+  settings.fit_min = 0.002;
+  const NstCurve curve(settings);
+  const double zero = 0.002 - curve.polynomial(0.002) / curve.polynomial_slope(0.002);
+  REQUIRE(zero == Approx(8.5568e-4).epsilon(1e-4));
+  SECTION("the kinks are those of the line and the fit, not the polynomial's below the fit") {
+    // The polynomial's own dip ends at 0.532 mm, where the line is still zero: no kink there.
+    REQUIRE(curve.kinks().size() == 3);
+    CHECK(curve.kinks()[0] == Approx(zero).epsilon(1e-12));
+    CHECK(curve.kinks()[1] == 0.002);
+    CHECK(curve.kinks()[2] == 0.012);
+    const double h = 1e-9;
+    CHECK(curve.tension(zero - h) == 0.0);
+    CHECK(curve.tension(zero + h) > 0.0);
+    CHECK(curve.tension(5.317e-4 + 1e-6) == 0.0);
+  }
+  SECTION("a target tension below the fit's is not reached inside it") {
+    CHECK_THROWS_WITH(curve.elongation_for_tension(1.0),
+                      Catch::Contains("not reached inside the NST's fitted range"));
+    const double l = curve.elongation_for_tension(5.0);
+    CHECK(curve.tension(l) == Approx(5.0).epsilon(1e-13));
+  }
+  SECTION("a fit whose line below it is positive at l = 0 would make the tension jump there") {
+    // p = 1000 l - 2e4 l^2 on [5, 20] mm: the line through f(5 mm) = 4.5 N, slope 800 N/m, is
+    // 0.5 N at l = 0, where a slack tendon has none (eq. 19).
+    CHECK_THROWS_WITH(NstCurve({{0.0, 1000.0, -2e4}, 0.005, 0.020, OutOfRangePolicy::kEndSlope}),
+                      Catch::Contains("jump at l = 0"));
+    CHECK_NOTHROW(NstCurve({{0.0, 1000.0, -2e4}, 0.005, 0.020, OutOfRangePolicy::kPolynomial}));
+  }
+  SECTION("a target tension below the fit of a curve from 5 mm") {
+    settings.fit_min = 0.005;  // f(5 mm) = 7.06 N: the paper's 5 N bias lies below the fit
+    CHECK_THROWS_WITH(NstCurve(settings).elongation_for_tension(5.0),
+                      Catch::Contains("not reached inside the NST's fitted range"));
+  }
+}
+
+TEST_CASE("NST curve: the inverses converge on any fitted range of doubles", "[nst]") {
+  // 200 halvings of [0, 1e45] m end 1e-15 m wide, far from the 4 mm root (4e-18 m wide needed).
+  auto settings = paper_curve();
+  settings.fit_max = 1e45;
+  const NstCurve wide(settings);
+  CHECK(wide.tension(wide.elongation_for_tension(5.0)) == Approx(5.0).epsilon(1e-13));
+  CHECK(wide.stiffness(wide.elongation_for_stiffness(15320.0)) == Approx(15320.0).epsilon(1e-12));
+  settings.fit_max = 1e300;  // the polynomial overflows there
+  CHECK_THROWS_WITH(NstCurve(settings),
+                    Catch::Contains("overflows at the end of the fitted range"));
+}
+
+TEST_CASE("NST curve: a stiffness inside the slope's jump is not reached", "[nst][errors]") {
+  // Where the clipped dip ends (0.532 mm) the slope jumps from 0 to 461.8 N/m: no elongation has
+  // a slope of 200 N/m, and the scan's bisection would otherwise return the jump.
+  const NstCurve curve(paper_curve());
+  for (double stiffness : {100.0, 200.0, 400.0}) {
+    CAPTURE(stiffness);
+    CHECK_THROWS_WITH(curve.elongation_for_stiffness(stiffness),
+                      Catch::Contains("jumps from 0 to 461.76"));
+  }
+  const double l = curve.elongation_for_stiffness(500.0);  // just above the jump: reached
+  CHECK(curve.stiffness(l) == Approx(500.0).epsilon(1e-10));
+}
+
 TEST_CASE("NST curve: invalid curves are rejected", "[nst][errors]") {
   auto s = paper_curve();
   SECTION("non-monotone on the fitted range") {
