@@ -2,6 +2,7 @@
 
 #include <Eigen/Dense>
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <set>
@@ -21,6 +22,80 @@ Eigen::VectorXd RegionMap::state(std::size_t flat, int state_size) const {
   }
   return x;
 }
+
+namespace {
+
+// The grid's smallest violating V overestimates the level wherever the violations reach closer
+// to the origin between grid points: on the paper's box a sliver at low speed (Δq2 = -7°,
+// Δq2' = 10°/s, V = 0.0037) lies between grid rows 100°/s apart and gave a level 3.7 times too
+// large. Rays from the origin to the boundary points of a finer grid of the box (K points an
+// axis, the largest K with at most kMaxRays boundary points), each stepped out in kSteps and
+// stopped at its first violation (or unsolved point), whose crossing is bisected; the level is the
+// smallest V at a violating end. A ray also stops where V passes the smallest violating V found
+// so far: farther crossings cannot lower the level unless V falls again along the ray.
+void refine_roa_along_rays(CertificateEvaluator& evaluator, RegionMap& map, int n) {
+  constexpr long kMaxRays = 1024;
+  constexpr int kSteps = 96, kBisections = 30;
+  const auto d = static_cast<int>(map.axes.size());
+  auto boundary_count = [&](long k) {
+    return static_cast<long>(std::pow(k, d) - std::pow(std::max(0L, k - 2), d));
+  };
+  long points = 2;
+  while (points <= kMaxRays && boundary_count(points + 1) <= kMaxRays) ++points;
+  std::vector<Eigen::VectorXd> ends;
+  long total = 1;
+  for (int a = 0; a < d; ++a) total *= points;
+  for (long k = 0; k < total; ++k) {
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(n);
+    bool on_boundary = false;
+    long rest = k;
+    for (int a = d; a-- > 0;) {
+      const long i = rest % points;
+      rest /= points;
+      on_boundary = on_boundary || i == 0 || i + 1 == points;
+      const RegionAxisSpec& axis = map.axes[static_cast<std::size_t>(a)];
+      x[axis.index] = axis.lower + (axis.upper - axis.lower) * static_cast<double>(i) /
+                                       static_cast<double>(points - 1);
+    }
+    if (on_boundary) ends.push_back(std::move(x));
+  }
+  double best = std::min(map.roa_violation_level, map.roa_boundary_level);
+  auto violates = [&](const Eigen::VectorXd& x, double& v) {
+    const CertificatePoint p = evaluator.at(x);
+    v = p.ok() ? p.V : 0.0;  // no certificate at an unsolved point: it limits at once
+    return !p.ok() || p.xDx >= 0.0;
+  };
+  for (const Eigen::VectorXd& end : ends) {
+    ++map.roa_rays;
+    double inside = 0.0;  // the last fraction of the ray with xᵀΔXx < 0
+    for (int step = 1; step <= kSteps; ++step) {
+      const double s = static_cast<double>(step) / kSteps;
+      double v = 0.0;
+      if (!violates(s * end, v)) {
+        if (v > best) break;
+        inside = s;
+        continue;
+      }
+      double outside = s, v_out = v;
+      for (int i = 0; i < kBisections; ++i) {
+        const double mid = 0.5 * (inside + outside);
+        double vm = 0.0;
+        if (violates(mid * end, vm)) {
+          outside = mid;
+          v_out = vm;
+        } else {
+          inside = mid;
+        }
+      }
+      map.roa_ray_level = std::min(map.roa_ray_level, v_out);
+      best = std::min(best, v_out);
+      break;
+    }
+  }
+  map.roa_ray_steps = kSteps;
+}
+
+}  // namespace
 
 RegionMap evaluate_region(CertificateEvaluator& evaluator,
                           const std::vector<RegionAxisSpec>& axes) {
@@ -91,8 +166,26 @@ RegionMap evaluate_region(CertificateEvaluator& evaluator,
   map.certified_fraction = static_cast<double>(certified) / static_cast<double>(total);
   map.decrease_fraction =
       nonzero > 0 ? static_cast<double>(decreasing) / static_cast<double>(nonzero) : 0.0;
-  const double level = std::min(map.roa_violation_level, map.roa_boundary_level);
+  map.roa_ray_level = std::numeric_limits<double>::infinity();
+  const bool origin_inside = std::all_of(axes.begin(), axes.end(), [](const RegionAxisSpec& a) {
+    return a.lower <= 0.0 && 0.0 <= a.upper;
+  });
+  if (!origin_inside) {
+    map.roa_limited_by = "none: the box does not contain the origin";
+    return map;
+  }
+  refine_roa_along_rays(evaluator, map, n);
+  const double level =
+      std::min({map.roa_violation_level, map.roa_ray_level, map.roa_boundary_level});
   if (level > 0.0 && std::isfinite(level)) map.roa_level = level;
+  if (!map.roa_level)
+    map.roa_limited_by = "none: a sampled point without an SDRE solution, or a violation at V = 0";
+  else if (level == map.roa_boundary_level)
+    map.roa_limited_by = "the boundary of the box";
+  else if (level == map.roa_ray_level)
+    map.roa_limited_by = "a ray's first point with xᵀΔXx ≥ 0, between grid points";
+  else
+    map.roa_limited_by = "a grid point with xᵀΔXx ≥ 0";
   return map;
 }
 

@@ -35,12 +35,18 @@ struct RegionMap {
   long unsolved = 0;                    // points where the SDRE has no stabilising solution
   double min_closed_loop_margin = 0.0;  // min over the grid of −max Re λ(A − G X)
   double max_x_condition = 0.0;         // max over the grid of cond(X)
-  // Largest c such that every grid point of {V ≤ c} (x ≠ 0) has xᵀΔXx < 0, capped by the
-  // smallest V on the box's boundary so that the sampled slice of the level set stays inside the
-  // box; empty when a violation sits at the origin's neighbour.
+  // The region-of-attraction level c: no sampled point of {V < c} (x ≠ 0) has xᵀΔXx ≥ 0, and c
+  // is at most the smallest V on the box's boundary, so that the sampled slice of the level set
+  // stays inside the box. Sampled: the grid, and rays from the origin to the boundary's grid
+  // points stepped out to their first violation (bisected), which find violations that reach
+  // closer to the origin between grid points. Empty when the box does not contain the origin,
+  // or a violation or an unsolved point sits at it.
   std::optional<double> roa_level;
-  double roa_violation_level = 0.0;  // smallest V at a violating point (∞ if none)
+  double roa_violation_level = 0.0;  // smallest V at a violating grid point (∞ if none)
+  double roa_ray_level = 0.0;        // smallest V at a ray's first violation (∞ if none)
   double roa_boundary_level = 0.0;   // smallest V on the box boundary
+  std::string roa_limited_by;        // in words: what set c, or why there is none
+  int roa_rays = 0, roa_ray_steps = 0;
   std::size_t size() const { return lambda_max.size(); }
   Eigen::VectorXd state(std::size_t flat_index, int state_size) const;
 };

@@ -239,6 +239,14 @@ def parse_region(ld, region):
         r[key] = f
     r["roa_level"] = ld.number(ld.require(region, "roa_level", p), p + "roa_level", nullable=True)
     r["roa_resolution"] = ld.string(region.get("roa_resolution", ""), p + "roa_resolution")
+    r["roa_limited_by"] = ld.string(region.get("roa_limited_by", ""), p + "roa_limited_by")
+    # Whether the box names every state (else its maps and level are of a slice), and whether the
+    # initial state lies in the box, on it: a file without them is read as "no".
+    for key in ("spans_state", "initial_state_in_box"):
+        value = region.get(key, False)
+        if not isinstance(value, bool):
+            ld.fail(p + key, "must be true or false", value)
+        r[key] = value
     r["initial_state_V"] = ld.number(ld.require(region, "initial_state_V", p),
                                      p + "initial_state_V", nullable=True)
     r["initial_state_named"] = ld.vector(ld.require(region, "initial_state_named", p),
@@ -500,8 +508,14 @@ def draw_region_map(figs, region, names, indices, trajs, field, stem, title, sym
     ax.legend(handles=legend, loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=3,
               frameon=False, handlelength=2.2, columnspacing=1.4)
     fig.tight_layout()
-    kind = ("an exact map (" + region["exact_reason"] + ")" if region["exact"] else
-            "a slice with the other states at zero (" + region["exact_reason"] + ")")
+    if field == "lambda_max":
+        kind = ("an exact map (" + region["exact_reason"] + ")" if region["exact"] else
+                "a slice with the other states at zero (" + region["exact_reason"] + ")")
+    elif region["spans_state"]:
+        kind = "an exact map (the box names every state)"
+    else:
+        kind = ("a slice with the other states at zero: xᵀΔXx depends on them through x itself, "
+                "even where ΔX does not")
     out = (f"; the paths of {', '.join(left_box)} leave the box, and are drawn only inside it"
            if left_box else "")
     figs.save(fig, stem, title,
@@ -536,7 +550,9 @@ def draw_region_curves(figs, region):
     axes[-1].set_xlabel(region["labels"][0])
     axes[-1].set_xlim(*region["bounds"][0])
     fig.tight_layout()
-    kind = "exact" if region["exact"] else "a slice with the other states at zero"
+    kind = ("exact" if region["exact"] and region["spans_state"] else
+            "a slice with the other states at zero" if not region["exact"] else
+            "exact for λ_max(ΔX); for xᵀΔXx/xᵀXx a slice with the other states at zero")
     figs.save(fig, "region_curves", "λ_max(ΔX) and xᵀΔXx/xᵀXx over the box",
               f"λ_max(ΔX) (top) and the relative decay rate xᵀΔXx/xᵀXx of V (bottom) along the "
               f"one named state of the box, shaded where positive, with the initial state "
@@ -632,7 +648,7 @@ def verdict_rows(cert, region):
         if _is_number(search.get("improved_on_grid_by")):
             parts.append(f"raised the grid's worst λ_max by {search['improved_on_grid_by']:.3g}")
         ok = str(search.get("status", "")).lower() in ("", "ok", "converged", "solve_succeeded",
-                                                       "success", "optimal")
+                                                       "success", "optimal", "solved")
         rows.append(("Worst-case search", "; ".join(parts) + ". A local search: it finds local "
                      "maxima of λ_max from its starts, not the global one.", "" if ok else "unsure"))
     rows.append(("Map", ("<b>exact</b>: " if region["exact"] else
@@ -646,23 +662,39 @@ def roa_row(region):
     c, v0 = region["roa_level"], region["initial_state_V"]
     x0 = esc(fmt_state(region["labels"], region["initial_state_named"]))
     res = f" Resolution: {esc(region['roa_resolution'])}." if region["roa_resolution"] else ""
+    limited = region["roa_limited_by"]
     if c is None:
+        why = f" ({esc(limited)})" if limited else ""
         return ("Region of attraction",
-                "No sublevel set {V ≤ c} in the box has V̇ &lt; 0 at all its sampled points: no "
-                f"region-of-attraction estimate, so nothing is said about the initial state "
-                f"({x0}).{res}", "fail")
+                f"No sublevel set {{V &lt; c}} in the box has V̇ &lt; 0 at all its sampled "
+                f"points{why}: no region-of-attraction estimate, so nothing is said about the "
+                f"initial state ({x0}).{res}", "fail")
+    level = f"{{V &lt; {c:.4g}}}" + (f", limited by {esc(limited)}" if limited else "")
     if v0 is None:
-        return ("Region of attraction", f"Estimate {{V ≤ {c:.4g}}}; V at the initial state "
-                                        f"({x0}) is not known.{res}", "unsure")
-    if v0 <= c:
+        return ("Region of attraction", f"Estimate {level}; V at the initial state ({x0}) is not "
+                                        f"known.{res}", "unsure")
+    if not region["initial_state_in_box"]:
         return ("Region of attraction",
-                f"The initial state ({x0}) is <b>inside</b> the estimate: V(x₀) = {v0:.4g} ≤ c = "
-                f"{c:.4g}. For the bilinear model with continuous feedback a motion from it stays "
-                f"in {{V ≤ c}} and V decreases — as far as the sampled points show.{res}", "good")
+                f"Estimate {level}. The initial state ({x0}) is not in the box (or not on its "
+                f"slice): nothing was sampled around it, so nothing is said about its motion, "
+                f"whatever V(x₀) = {v0:.4g} is.{res}", "unsure")
+    if v0 < c:
+        if not region["spans_state"]:
+            return ("Region of attraction",
+                    f"V(x₀) = {v0:.4g} at the initial state ({x0}) is below the level c = "
+                    f"{c:.4g} ({level}), but the level is of the slice with the states not named "
+                    f"in the box at zero: a motion leaves the slice, and {{V &lt; c}} of the "
+                    f"whole state space was not sampled, so this is <b>not</b> a region of "
+                    f"attraction of the system.{res}", "unsure")
+        return ("Region of attraction",
+                f"The initial state ({x0}) is <b>inside</b> the estimate: V(x₀) = {v0:.4g} &lt; c = "
+                f"{c:.4g} ({level}). For the bilinear model with continuous feedback a motion from "
+                f"it stays in {{V &lt; c}} and V decreases — as far as the sampled points "
+                f"show.{res}", "good")
     return ("Region of attraction",
-            f"The initial state ({x0}) is <b>outside</b> the estimate: V(x₀) = {v0:.4g} &gt; c = "
-            f"{c:.4g} ({v0 / c:.3g} times the level). The certificate says nothing about the "
-            f"motion from this initial state: that the runs converge is observed, not "
+            f"The initial state ({x0}) is <b>outside</b> the estimate {level}: V(x₀) = {v0:.4g} "
+            f"≥ c = {c:.4g} ({v0 / c:.3g} times the level). The certificate says nothing about "
+            f"the motion from this initial state: that the runs converge is observed, not "
             f"certified.{res}", "fail")
 
 
@@ -793,6 +825,11 @@ def caveats(cert, region):
             items.append("Slice: the maps fix the states not named in the box at zero, so they "
                          "show a slice of the state space; ΔX may be worse off the slice. "
                          + esc(region["exact_reason"]))
+        if not region["spans_state"]:
+            items.append("The decay-rate map and the region-of-attraction level are of the slice "
+                         "(the states not named in the box at zero): xᵀΔXx depends on those "
+                         "states through x itself, and a motion leaves the slice, so the level is "
+                         "not a region of attraction of the system.")
     else:
         items.append("Sampled grid and local search: the region was not computed, so nothing "
                      "was sampled or searched.")

@@ -9,6 +9,7 @@
 #include <limits>
 #include <memory>
 #include <numeric>
+#include <set>
 #include <sstream>
 
 #include "analysis/certificate.hpp"
@@ -153,8 +154,10 @@ SearchOutcome search_worst(const RegionMap& map, const std::vector<double>& grid
     const Eigen::VectorXd x = map.state(order[i], n);
     Eigen::VectorXd s(static_cast<Eigen::Index>(k));
     for (std::size_t a = 0; a < k; ++a) {
-      s[static_cast<Eigen::Index>(a)] =
-          (x[map.axes[a].index] - map.axes[a].lower) / (map.axes[a].upper - map.axes[a].lower);
+      // Clamped: the division can round a grid end to 1 + 2^-52, outside the search's box.
+      s[static_cast<Eigen::Index>(a)] = std::clamp(
+          (x[map.axes[a].index] - map.axes[a].lower) / (map.axes[a].upper - map.axes[a].lower), 0.0,
+          1.0);
     }
     seeds.push_back(s);
   }
@@ -300,7 +303,23 @@ void certify_out(const ExperimentConfig& config, const CertifyOptions& options) 
   std::ostringstream resolution;
   for (std::size_t a = 0; a < map.axes.size(); ++a)
     resolution << (a ? " × " : "") << config.certificate.grid[a];
-  resolution << " grid over the box; the other states at zero";
+  resolution << " grid over the box and " << map.roa_rays
+             << " rays from the origin to the boundary points of a finer grid ("
+             << map.roa_ray_steps
+             << " steps each, the first violation bisected); the other states at zero";
+  // The level and the decay map are of the whole state space only if the box names every state;
+  // a verdict about the initial state needs it in the box, on its slice.
+  std::set<int> named_states;
+  for (const RegionAxisSpec& axis : map.axes) named_states.insert(axis.index);
+  const bool spans_state = static_cast<int>(named_states.size()) == n;
+  bool initial_state_in_box = true;
+  for (int i = 0; i < n; ++i) {
+    const auto axis = std::find_if(map.axes.begin(), map.axes.end(),
+                                   [&](const RegionAxisSpec& a) { return a.index == i; });
+    initial_state_in_box =
+        initial_state_in_box &&
+        (axis == map.axes.end() ? x0[i] == 0.0 : axis->lower <= x0[i] && x0[i] <= axis->upper);
+  }
 
   nlohmann::json versions = library_versions();
   versions["sdre"] = kVersion;
@@ -346,9 +365,9 @@ void certify_out(const ExperimentConfig& config, const CertifyOptions& options) 
         {"certified_fraction", map.certified_fraction},
         {"decrease_fraction", map.decrease_fraction},
         {"roa_level", map.roa_level ? nlohmann::json(*map.roa_level) : nlohmann::json(nullptr)},
-        {"roa_limited_by", map.roa_violation_level <= map.roa_boundary_level
-                               ? "a grid point with xᵀΔXx ≥ 0"
-                               : "the boundary of the box"},
+        {"roa_limited_by", map.roa_limited_by},
+        {"spans_state", spans_state},
+        {"initial_state_in_box", initial_state_in_box},
         {"roa_resolution", resolution.str()},
         {"initial_state_V", at_start.ok() ? nlohmann::json(at_start.V) : nlohmann::json(nullptr)},
         {"initial_state_named", named(config, x0)}}},

@@ -123,6 +123,9 @@ json certificate(const std::string& status, double margin, bool exact) {
             {"decrease_fraction", 0.97},
             {"roa_level", 0.42},
             {"roa_resolution", "21 × 15 grid over the box; other states at zero"},
+            {"roa_limited_by", "a grid point with xᵀΔXx ≥ 0"},
+            {"spans_state", false},
+            {"initial_state_in_box", true},
             {"initial_state_V", 0.634},
             {"initial_state_named", {-90, 0}}}},
           {"well_posedness",
@@ -181,6 +184,39 @@ TEST_CASE("write_certificate_report: a violated ΔX < 0 is reported as such, wit
     CHECK(std::filesystem::file_size(dir.path("figures/" + stem + ".svg")) > 1000);
   }
   CHECK_THAT(html, Catch::Contains("fig. 6") && Catch::Contains("fig. 9"));
+}
+
+TEST_CASE("write_certificate_report: what the region-of-attraction level says about x₀",
+          "[report][certificate]") {
+  sdre::test::TempDir dir;
+  json cert = certificate("complete", 0.0, true);
+  cert["region"]["roa_level"] = 0.9;  // above V(x₀) = 0.634
+  auto verdict = [&] {
+    write(dir, cert);
+    const sdre::ReportResult result = sdre::write_certificate_report(dir.path());
+    INFO(result.message);
+    REQUIRE(result.ok);
+    return read_text(result.html_path);
+  };
+  SECTION("a box of two of the four states: the level is the slice's, not the system's") {
+    const std::string html = verdict();
+    CHECK_THAT(html, Catch::Contains("<b>not</b> a region of attraction of the system") &&
+                         !Catch::Contains("<b>inside</b> the estimate"));
+    CHECK_THAT(html, Catch::Contains("depends on them through x itself"));  // the decay map
+    CHECK_THAT(html, Catch::Contains("This is an exact map"));  // the λ_max map still is
+    CHECK_THAT(html, Catch::Contains("limited by a grid point with xᵀΔXx ≥ 0"));
+  }
+  SECTION("a box of every state: inside the estimate") {
+    cert["region"]["spans_state"] = true;
+    CHECK_THAT(verdict(),
+               Catch::Contains("<b>inside</b> the estimate: V(x₀) = 0.634 &lt; c = 0.9"));
+  }
+  SECTION("an initial state outside the box: nothing is said") {
+    cert["region"]["spans_state"] = true;
+    cert["region"]["initial_state_in_box"] = false;
+    const std::string html = verdict();
+    CHECK_THAT(html, Catch::Contains("is not in the box") && !Catch::Contains("<b>inside</b>"));
+  }
 }
 
 TEST_CASE("write_certificate_report: no violation on a sliced box supports, does not prove",

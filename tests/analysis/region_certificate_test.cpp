@@ -2,6 +2,7 @@
 
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <limits>
 
 #include "core/bilinear_model.hpp"
 #include "tests/support/test_arms.hpp"
@@ -68,4 +69,39 @@ TEST_CASE("region certificate: the paper's λ_max map over (Δq2, Δq2') is exac
   // ΔX is evaluated along each state's own closed loop; with X depending on Δq2 only and ẋ2 = Δq2',
   // ΔX depends on (Δq2, Δq2') alone.
   CHECK((a.DeltaX - b.DeltaX).norm() < 1e-12 * a.DeltaX.norm());
+}
+
+TEST_CASE("region certificate: the level is not set by the grid alone", "[certificate][region]") {
+  // On the paper's box the violations reach close to the origin in a sliver at low speed, between
+  // grid rows 500°/s apart here. An independent fine scan across it (Δq2 = -7°, Δq2' every
+  // 0.25°/s) finds violating states whose V is far below the grid's smallest violating V.
+  const sdre::BilinearModel model = paper_model();
+  sdre::CertificateEvaluator evaluator(model, 1e-3 * Eigen::MatrixXd::Identity(4, 4),
+                                       10 * Eigen::MatrixXd::Identity(6, 6), "schur");
+  const auto map = sdre::evaluate_region(
+      evaluator, {{1, -90 * kDeg, 45 * kDeg, 28}, {3, -3000 * kDeg, 10000 * kDeg, 27}});
+  double scan_level = std::numeric_limits<double>::infinity();
+  for (double speed = -60.0; speed <= 60.0; speed += 0.25) {
+    const auto p = evaluator.at(Eigen::Vector4d(0.0, -7 * kDeg, 0.0, speed * kDeg));
+    REQUIRE(p.ok());
+    if (p.xDx >= 0.0) scan_level = std::min(scan_level, p.V);
+  }
+  REQUIRE(std::isfinite(scan_level));
+  CHECK(map.roa_violation_level > 2 * scan_level);  // the grid alone: too large
+  REQUIRE(map.roa_level.has_value());
+  CHECK(*map.roa_level <= scan_level);  // the rays find the sliver
+  CHECK(*map.roa_level == Approx(map.roa_ray_level));
+  CHECK_THAT(map.roa_limited_by, Catch::Contains("ray"));
+  CHECK(map.roa_rays == 1024);  // the boundary points of a 257 x 257 grid
+}
+
+TEST_CASE("region certificate: no level for a box without the origin", "[certificate][region]") {
+  const sdre::BilinearModel model = paper_model();
+  sdre::CertificateEvaluator evaluator(model, 1e-3 * Eigen::MatrixXd::Identity(4, 4),
+                                       10 * Eigen::MatrixXd::Identity(6, 6), "schur");
+  const auto map =
+      sdre::evaluate_region(evaluator, {{1, 20 * kDeg, 45 * kDeg, 6}, {3, -1 * kDeg, 1 * kDeg, 5}});
+  CHECK(map.certified_fraction == 1.0);  // ΔX < 0 on the whole box, yet
+  CHECK_FALSE(map.roa_level.has_value());
+  CHECK_THAT(map.roa_limited_by, Catch::Contains("does not contain the origin"));
 }

@@ -80,3 +80,22 @@ TEST_CASE("sdre certify --out writes certificate.json over the box", "[cli][cert
   }
   CHECK_THAT(result.output, Catch::Contains("certificate.html"));
 }
+
+TEST_CASE("sdre certify --out: a box whose grid ends round outside it in the search's scaling",
+          "[cli][certify]") {
+  // With Δq2' in [-100, 100]°/s on 21 points, (x - lower) / (upper - lower) gives 1 + 2^-52 at
+  // the upper end: the worst-case search once refused that start and lost the run.
+  const sdre::test::TempDir dir;
+  const std::string file =
+      experiment(dir,
+                 "certificate:\n  region: {dq_2_deg: [-90, 45], dqdot_2_deg_s: [-100, 100]}\n  "
+                 "grid: [28, 21]\n  multistart: 8\n");
+  const auto result = sdre::test::run_sdre("certify " + file + " --out " + dir.path("cert"));
+  INFO(result.output);
+  REQUIRE(result.exit_code == 0);
+  std::ifstream in(dir.path("cert") + "/certificate.json");
+  const auto j = nlohmann::json::parse(in);
+  CHECK(j["region"]["spans_state"] == false);  // two of the four states
+  CHECK(j["region"]["initial_state_in_box"] == true);
+  CHECK_THAT(j["region"]["roa_resolution"].get<std::string>(), Catch::Contains("1024 rays"));
+}
