@@ -23,8 +23,9 @@ namespace sdre {
 namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
-constexpr double kFailedG = 10.0;          // every constraint of a failed evaluation
-constexpr double kFailedDurations = 10.0;  // J of a failed evaluation, in durations
+// Every constraint of a failed evaluation: above any run that is not absurd (a limit exceeded by
+// 1,000 of its scale units), so that the optimisers see failure as the worst violation.
+constexpr double kFailedG = 1e3;
 
 std::string to_string(QGrouping g) {
   switch (g) {
@@ -228,6 +229,22 @@ TuningStudyConfig load_tuning_study(const std::string& path) {
   if (const auto v = w.optional("R")) {
     s.r_grouping = choice<RGrouping>(
         *v, {{"per-input", RGrouping::kPerInput}, {"shared", RGrouping::kShared}});
+  }
+  // One decision variable a Q group: the baseline must be a point of that space, or the study's
+  // "baseline" (its weights' log-mean in each group) would be another controller than the one
+  // that best.yaml and the verification run.
+  for (const auto& group : q_groups(s)) {
+    for (int i : group) {
+      if (s.baseline.Q(i, i) == s.baseline.Q(group[0], group[0])) continue;
+      const auto q = w.optional("Q");
+      throw std::invalid_argument(
+          (q ? q->where() : w.where()) + ": the baseline controller '" + s.baseline.name +
+          "' has different Q weights within one group of this grouping (Q_" +
+          std::to_string(group[0] + 1) + " = " + number(s.baseline.Q(group[0], group[0])) + ", Q_" +
+          std::to_string(i + 1) + " = " + number(s.baseline.Q(i, i)) +
+          "), so it is not a point of the study's weights; use Q: per-state, or give the "
+          "baseline one weight per group");
+    }
   }
   std::tie(s.q_log10_min, s.q_log10_max) = interval(w.required("Q_log10"));
   if (const auto v = w.optional("R_log10")) {
@@ -653,7 +670,6 @@ TuningEvaluation TuningEvaluator::evaluate(const Eigen::VectorXd& x, int threads
     if (interrupted[i]) e.interrupted = true;
   }
 
-  const double duration = s.experiment.scenario.duration;
   double worst_j = -std::numeric_limits<double>::infinity(), sum_j = 0.0;
   double worst_t = 0.0, sum_t = 0.0;
   bool settled = true;
@@ -690,7 +706,7 @@ TuningEvaluation TuningEvaluator::evaluate(const Eigen::VectorXd& x, int threads
   if (e.failed || !std::isfinite(e.objective)) {
     e.failed = true;
     if (e.reason.empty()) e.reason = "the objective is not finite";
-    e.objective = kFailedDurations * duration;
+    e.objective = failed_objective(s);
     e.settling_time_s.reset();
     for (auto& c : e.constraints) c.g = kFailedG;
   }
@@ -703,8 +719,30 @@ TuningEvaluation TuningEvaluator::evaluate(const Eigen::VectorXd& x, int threads
 // The study
 // ------------------------------------------------------------------------------------------
 
+double failed_objective(const TuningStudyConfig& s) {
+  // A run that neither fails nor diverges keeps every |Δq_j| <= divergence_factor e0, so its
+  // refined settling time is at most duration · divergence_factor / settling_band, and its ITAE
+  // at most N · divergence_factor · e0 · duration² / 2 (e0 its largest initial error).
+  const ScenarioConfig& sc = s.experiment.scenario;
+  double e0 = 0.0;
+  for (const InitialState& st : s.initial_states) {
+    e0 = std::max(e0, (st.q - sc.q_target).cwiseAbs().maxCoeff());
+  }
+  const double d = sc.duration, joints = static_cast<double>(sc.q_target.size());
+  const double bound = d * s.divergence_factor / sc.settling_band +
+                       s.itae_weight * joints * s.divergence_factor * e0 * d * d / 2;
+  return 2.0 * bound + d;
+}
+
+bool less_violating(const TuningEvaluation& a, const TuningEvaluation& b) {
+  if (a.failed != b.failed) return !a.failed;
+  if (a.violation() != b.violation()) return a.violation() < b.violation();
+  return a.objective < b.objective;
+}
+
 bool better_evaluation(const TuningEvaluation& a, std::size_t ia, const TuningEvaluation& b,
                        std::size_t ib) {
+  if (a.failed != b.failed) return !a.failed;
   if (a.feasible != b.feasible) return a.feasible;
   if (a.feasible) {
     const double ta = a.settling_time_s.value_or(std::numeric_limits<double>::infinity());
@@ -839,11 +877,7 @@ TuningResult run_tuning_study(const TuningStudyConfig& s, const TuningOptions& o
         (!result.best || better_evaluation(e, i, result.history[*result.best], *result.best))) {
       result.best = i;
     }
-    const TuningEvaluation& l = result.history[result.least_violating];
-    if (e.violation() < l.violation() ||
-        (e.violation() == l.violation() && e.objective < l.objective)) {
-      result.least_violating = i;
-    }
+    if (less_violating(e, result.history[result.least_violating])) result.least_violating = i;
   }
   result.seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();

@@ -34,7 +34,9 @@
 // A failed evaluation — the controller cannot start, an SDRE solve fails at some sample (a
 // fallback gain was used), the integrator fails, or the run diverges (some |Δq_j| beyond
 // divergence_factor times the largest initial error; the run is abandoned there) — is recorded
-// with its reason and scored as infeasible: J = 10 · duration and every g = 10.
+// with its reason and scored below every evaluation that did not fail: J = failed_objective(),
+// above any J a run that neither fails nor diverges can have, and every g = 1,000; the rankings
+// (best point, least violating, starts of local stages) put it after every one that did not.
 //
 // Parallelism and reproducibility. NLopt calls the objective serially, so the parallelism is
 // (1) the initial states of one point, run on threads at once, and (2) a stage's `starts`
@@ -203,10 +205,19 @@ struct TuningOptions {
 
 TuningResult run_tuning_study(const TuningStudyConfig& study, const TuningOptions& options = {});
 
-// The ranking used for the best point and for the starts of local stages: feasible first, then
-// by settling time (sample grid), J and index; infeasible ones by violation, J and index.
+// The ranking used for the best point and for the starts of local stages: failed ones last,
+// feasible first, then by settling time (sample grid), J and index; infeasible ones by
+// violation, J and index.
 bool better_evaluation(const TuningEvaluation& a, std::size_t ia, const TuningEvaluation& b,
                        std::size_t ib);
+
+// The order of TuningResult::least_violating: failed ones last, then by violation and J.
+bool less_violating(const TuningEvaluation& a, const TuningEvaluation& b);
+
+// J of a failed evaluation: twice the largest J a run that neither fails nor diverges can have
+// (duration · divergence_factor / settling_band + itae_weight · N · divergence_factor · e0 ·
+// duration² / 2), plus the duration.
+double failed_objective(const TuningStudyConfig& study);
 
 // An experiment file with two controllers, "tuned" (the weights of `tuned`) and "baseline", on
 // the study's scenario for initial state 0 and its plant, every number with 17 significant

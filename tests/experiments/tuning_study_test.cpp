@@ -186,8 +186,54 @@ TEST_CASE("tuning: a failed evaluation is recorded with its reason and scored in
   CHECK(e.failed);
   CHECK_FALSE(e.feasible);
   CHECK_FALSE(e.reason.empty());
-  CHECK(e.objective == 10.0 * 0.1);
-  CHECK(e.constraints[0].g == 10.0);
+  CHECK(e.objective == sdre::failed_objective(study));
+  CHECK(e.constraints[0].g == 1e3);
+}
+
+TEST_CASE("tuning: a baseline that is not a point of the grouped weights is an error",
+          "[tuning][errors]") {
+  // Q = [0.01, 0.01, 1e-4, 1e-4] with per-joint groups (dq_j with dqdot_j): the study would start
+  // from the log-mean of each group, another controller than the baseline it reports against.
+  std::string experiment = experiment_text();
+  const std::string q = "Q: 0.001, R: 10}";
+  experiment.replace(experiment.find(q), q.size(), "Q: [0.01, 0.01, 1.0e-4, 1.0e-4], R: 10}");
+  const Files f(study_text(), experiment);
+  CHECK_THROWS_WITH(sdre::load_tuning_study(f.study),
+                    Catch::Contains("s.yaml:3") &&
+                        Catch::Contains("different Q weights within one group") &&
+                        Catch::Contains("Q_1 = 0.01, Q_3 = 0.0001"));
+  const Files per_state(study_text().replace(study_text().find("per-joint"), 9, "per-state"),
+                        experiment);
+  CHECK_NOTHROW(sdre::load_tuning_study(per_state.study));
+}
+
+TEST_CASE("tuning: a failed evaluation ranks below every one that did not fail", "[tuning]") {
+  // The review's case: a valid run that never settles and exceeds a limit 40 times its scale
+  // once looked better than a diverged one (J 6.66 against 10 durations, g 40 against 10).
+  const Files f(
+      "experiment: e.yaml\nweights: {Q: shared, Q_log10: [-5, 3]}\n"
+      "constraints: {peak_tension_N: 1}\n"
+      "stages: [{algorithm: LN_SBPLX, max_evaluations: 3}]\n",
+      experiment_text("bilinear", "0.02"));
+  const auto study = sdre::load_tuning_study(f.study);
+  const sdre::TuningEvaluator evaluator(study);
+  const auto valid = evaluator.evaluate(Eigen::VectorXd::Constant(1, -5.0), 1);  // Q/R = 1e-6
+  REQUIRE_FALSE(valid.failed);
+  REQUIRE_FALSE(valid.settling_time_s.has_value());  // 20 ms: far from settled
+  CHECK(valid.objective < sdre::failed_objective(study));
+  CHECK(valid.constraints[0].g < 1e3);
+  sdre::TuningEvaluation failed = valid;
+  failed.failed = true;
+  failed.objective = sdre::failed_objective(study);
+  for (auto& c : failed.constraints) c.g = 1e3;
+  sdre::TuningEvaluation worse = valid;  // valid, but further off than the failure's penalty
+  worse.objective = 2 * failed.objective;
+  for (auto& c : worse.constraints) c.g = 2e3;
+  CHECK(sdre::better_evaluation(worse, 1, failed, 0));
+  CHECK_FALSE(sdre::better_evaluation(failed, 0, worse, 1));
+  CHECK(sdre::less_violating(worse, failed));
+  CHECK_FALSE(sdre::less_violating(failed, worse));
+  CHECK(sdre::less_violating(valid, worse));
 }
 
 TEST_CASE("tuning: the same study and seed give the same history on 1 and 2 threads", "[tuning]") {
