@@ -123,7 +123,10 @@ class AtomicFile {
     if (!previous_removed_) ::unlink(path_.c_str());
     std::error_code ec;
     std::filesystem::rename(temporary_, path_, ec);
-    if (ec) throw std::runtime_error(path_ + ": cannot be written (" + ec.message() + ")");
+    if (ec) {
+      std::remove(temporary_.c_str());  // nothing left behind but what was there
+      throw std::runtime_error(path_ + ": cannot be written (" + ec.message() + ")");
+    }
   }
 
  private:

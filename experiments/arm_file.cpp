@@ -44,6 +44,14 @@ auto with_file(const YamlValue& where, Build build) {
 
 }  // namespace
 
+OperatingPoint solve_file_operating_point(const ArmFile& file, const ArmModel& arm) {
+  try {
+    return solve_operating_point(arm, file.operating_point);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(file.path + ": " + e.what());
+  }
+}
+
 ArmFile load_arm_file(const std::string& path) {
   return parse_arm_file(read_input_file(path), path);
 }
@@ -78,7 +86,12 @@ ArmFile parse_arm_file(const std::string& text, const std::string& path) {
   } else {
     p.damping = damping.as_vector_or_scalar(n).asDiagonal();
   }
-  if (const auto gravity = root.optional("gravity")) p.gravity = gravity->as_vector_or_scalar(2);
+  if (const auto gravity = root.optional("gravity")) {
+    // A vector in the base frame: a scalar copied into both components would tilt it by 45°.
+    const std::vector<double> g = gravity->as_vector();
+    if (g.size() != 2) gravity->fail("[g_x, g_y] in m/s² (the base frame), e.g. [0, -9.81]");
+    p.gravity = Eigen::Vector2d(g[0], g[1]);
+  }
 
   const YamlValue tendons = root.required("tendons");
   tendons.allow_only({"jacobian", "jacobian_scale", "motor_pulley_radius"});

@@ -1,7 +1,9 @@
 #include "experiments/care_problem.hpp"
 
 #include <nlohmann/json.hpp>
+#include <set>
 #include <stdexcept>
+#include <vector>
 
 namespace sdre {
 namespace {
@@ -45,13 +47,36 @@ Eigen::MatrixXd read_matrix(const nlohmann::json& doc, const std::string& file,
 
 CareProblemFile parse_care_problem(const std::string& text, const std::string& file) {
   nlohmann::json doc;
+  // nlohmann keeps the last of two equal keys: a key given twice is found while parsing.
+  std::vector<std::set<std::string>> keys;  // of each object being parsed
+  std::string twice;
+  const auto note_keys = [&](int /*depth*/, nlohmann::json::parse_event_t event,
+                             nlohmann::json& parsed) {
+    using Event = nlohmann::json::parse_event_t;
+    if (event == Event::object_start) keys.emplace_back();
+    if (event == Event::object_end && !keys.empty()) keys.pop_back();
+    if (event == Event::key && !keys.empty() &&
+        !keys.back().insert(parsed.get<std::string>()).second && twice.empty())
+      twice = parsed.get<std::string>();
+    return true;
+  };
   try {
-    doc = nlohmann::json::parse(text);
+    doc = nlohmann::json::parse(text, note_keys);
   } catch (const nlohmann::json::exception& e) {  // parse_error, and out_of_range for 1e400
     throw std::invalid_argument(file + ": not valid JSON (" + e.what() + ")");
   }
   if (!doc.is_object()) {
     throw std::invalid_argument(file + ": expected an object with keys A, B, Q, R");
+  }
+  if (!twice.empty()) {
+    throw std::invalid_argument(file + ": the key '" + twice +
+                                "' is given twice; expected each of A, B, Q, R once");
+  }
+  for (const auto& item : doc.items()) {
+    if (item.key() != "A" && item.key() != "B" && item.key() != "Q" && item.key() != "R") {
+      throw std::invalid_argument(file + ": unknown key '" + item.key() +
+                                  "'; expected only A, B, Q, R (no cross term S)");
+    }
   }
   return {read_matrix(doc, file, "A"), read_matrix(doc, file, "B"), read_matrix(doc, file, "Q"),
           read_matrix(doc, file, "R")};

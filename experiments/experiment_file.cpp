@@ -1,7 +1,9 @@
 #include "experiments/experiment_file.hpp"
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <numbers>
 #include <set>
@@ -9,8 +11,14 @@
 
 #include "experiments/json_io.hpp"
 #include "experiments/yaml_reader.hpp"
+#include "solvers/riccati_solver.hpp"
 
 namespace sdre {
+
+bool whole_number_of_samples(double duration, double sample_time) {
+  const double samples = duration / sample_time;
+  return std::abs(samples - std::round(samples)) <= 1e-9 * std::max(1.0, samples);
+}
 
 std::string to_string(PlantModel model) {
   switch (model) {
@@ -246,10 +254,23 @@ ExperimentConfig parse_experiment_file(const std::string& text, const std::strin
   if (const auto v = scenario.optional("qdot_initial_deg_s")) {
     s.qdot_initial = v->as_vector_or_scalar(n) * kDeg;
   }
-  s.duration = scenario.required("duration").as_positive();
-  if (const auto v = scenario.optional("sample_time")) s.sample_time = v->as_positive();
+  const YamlValue duration = scenario.required("duration");
+  s.duration = duration.as_positive();
+  const auto shortest = [](double v) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%g", v);
+    return std::string(text);
+  };
+  const auto sample_time = scenario.optional("sample_time");
+  if (sample_time) s.sample_time = sample_time->as_positive();
   if (s.sample_time > s.duration) {
-    scenario.required("sample_time").fail("a sample time no longer than the duration");
+    if (sample_time) sample_time->fail("a sample time no longer than the duration");
+    duration.fail("a duration of at least one sample time (sample_time: " +
+                  shortest(s.sample_time) + " s, the default)");
+  }
+  if (!whole_number_of_samples(s.duration, s.sample_time)) {
+    duration.fail("a whole number of sample times (" + shortest(s.sample_time) +
+                  " s): the run would end at another time");
   }
   if (s.duration / s.sample_time > 1e8) scenario.required("duration").fail("at most 1e8 samples");
   if (const auto v = scenario.optional("settling_band")) {
@@ -305,13 +326,27 @@ ExperimentConfig parse_experiment_file(const std::string& text, const std::strin
     const YamlValue name = c.required("name");
     cc.name = name.as_string();
     if (cc.name.empty() || cc.name.find_first_of("/\\ \t") != std::string::npos ||
-        cc.name[0] == '.') {
-      name.fail("a name usable as a directory (no spaces or slashes)");
+        cc.name[0] == '.' || cc.name.size() > 128) {
+      name.fail("a name usable as a directory (no spaces or slashes, at most 128 characters)");
+    }
+    // The files beside the controllers' folders in --out (run, report, certificate).
+    for (const char* taken :
+         {"summary.json", "report.html", "figures", "certificate.json", "certificate.html"}) {
+      if (cc.name == taken || cc.name == std::string(taken) + ".tmp")
+        name.fail(std::string("a name other than '") + taken + "', a file of the output folder");
     }
     if (!names.insert(cc.name).second) name.fail("a name not used by another controller");
     cc.kind = choice<ControllerKind>(
         c.required("kind"), {{"sdre", ControllerKind::kSdre}, {"lqr", ControllerKind::kLqr}});
-    if (const auto v = c.optional("backend")) cc.backend = v->as_string();
+    if (const auto v = c.optional("backend")) {
+      cc.backend = v->as_string();
+      const std::vector<std::string> known = riccati_solver_names();
+      if (std::find(known.begin(), known.end(), cc.backend) == known.end()) {
+        std::string list;
+        for (const std::string& k : known) list += (list.empty() ? "'" : ", '") + k + "'";
+        v->fail("one of " + list);
+      }
+    }
     cc.Q = weight(c.required("Q"), 2 * n, false);
     cc.R = weight(c.required("R"), m, true);
     if (const auto v = c.optional("on_failure")) {

@@ -98,6 +98,10 @@ struct ExperimentConfig {
   nlohmann::json resolved;  // the configuration as run, for the results files
 };
 
+// Whether the duration is a whole number of sample times, to 1e-9 of a sample (0.05 s of 1 ms
+// samples is, though 0.05 / 0.001 rounds to 50.000000000000007): the loop runs that many.
+bool whole_number_of_samples(double duration, double sample_time);
+
 ExperimentConfig load_experiment_file(const std::string& path);
 // The same from the file's text; `path` names it in messages and the arm is read relative to its
 // folder (load_experiment_file reads the file and calls this).

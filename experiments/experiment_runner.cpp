@@ -28,7 +28,7 @@ std::string to_string(RunStatus status) {
 
 ExperimentSetup make_experiment_setup(const ExperimentConfig& config) {
   ArmModel arm(config.arm.parameters);
-  OperatingPoint op = solve_operating_point(arm, config.arm.operating_point);
+  OperatingPoint op = solve_file_operating_point(config.arm, arm);
   BilinearModel model = bilinear_approximation(arm, op);
   std::unique_ptr<Plant> plant;
   switch (config.plant.model) {

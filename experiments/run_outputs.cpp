@@ -35,6 +35,14 @@ void prepare_output_directory(const std::string& dir, bool force) {
   }
 }
 
+void remove_earlier_report(const std::string& dir) {
+  namespace fs = std::filesystem;
+  const fs::path folder(dir);
+  ::unlink((folder / "report.html").c_str());  // a missing one is fine
+  std::error_code ec;
+  if (fs::is_directory(folder / "figures", ec)) fs::remove_all(folder / "figures", ec);
+}
+
 std::string trajectory_csv_path(const std::string& dir, const std::string& controller) {
   const std::filesystem::path sub = std::filesystem::path(dir) / controller;
   std::filesystem::create_directories(sub);

@@ -19,6 +19,9 @@ nlohmann::json run_summary(const ExperimentConfig& config, const std::vector<Con
 
 // DIR/<controller>/trajectory.csv, its folder created (std::filesystem::filesystem_error if it
 // cannot be).
+// With --force and --no-report: removes the report.html and figures/ of an earlier run in `dir`,
+// which would otherwise describe other results than the new summary.json.
+void remove_earlier_report(const std::string& dir);
 std::string trajectory_csv_path(const std::string& dir, const std::string& controller);
 
 // Writes every controller's trajectory that the run did not write already

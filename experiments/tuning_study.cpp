@@ -179,6 +179,9 @@ TuningStudyConfig load_tuning_study(const std::string& path) {
       if (ex.scenario.duration < ex.scenario.sample_time) {
         v->fail("a duration of at least one sample time");
       }
+      if (!whole_number_of_samples(ex.scenario.duration, ex.scenario.sample_time)) {
+        v->fail("a whole number of the experiment's sample times");
+      }
     }
     if (const auto v = sc->optional("settling_band")) {
       ex.scenario.settling_band = v->as_positive();

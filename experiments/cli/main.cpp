@@ -1,6 +1,7 @@
 // sdre: SDRE control of tendon-driven arms. `sdre --help` lists the sub-commands. Built twice,
 // as the static and the full program (experiments/cli/program.hpp).
 #include <CLI/CLI.hpp>
+#include <filesystem>
 #include <iostream>
 #include <string>
 
@@ -33,6 +34,9 @@ int main(int argc, char** argv) {
     std::cerr << "sdre: error: " << e.what() << "\n";
     return 1;
   } catch (const sdre::cli::CommandFailure& e) {
+    std::cerr << "sdre: failed: " << e.what() << "\n";
+    return 1;
+  } catch (const std::filesystem::filesystem_error& e) {  // a folder or file the OS refused
     std::cerr << "sdre: failed: " << e.what() << "\n";
     return 1;
   } catch (const std::exception& e) {

@@ -52,7 +52,7 @@ void print_readable(const ArmFile& file, const ArmModel& arm, const OperatingPoi
 void run_model(const ModelOptions& options) {
   const ArmFile file = load_arm_file(options.arm_path);
   const ArmModel arm(file.parameters);
-  const OperatingPoint op = solve_operating_point(arm, file.operating_point);
+  const OperatingPoint op = solve_file_operating_point(file, arm);
   const BilinearModel model = bilinear_approximation(arm, op);
   if (!options.json) {
     print_readable(file, arm, op, model);

@@ -37,8 +37,8 @@ void run(const RunCommandOptions& options) {
     if (riccati_solver_uses_plugin(controller.backend))
       need_plugins("the " + controller.backend + " backend of controller " + controller.name);
   }
-  prepare_output_directory(options.out, options.force);
-  const ExperimentSetup setup = make_experiment_setup(config);
+  const ExperimentSetup setup = make_experiment_setup(config);  // before the folder: its errors
+  prepare_output_directory(options.out, options.force);         // leave nothing behind
 
   g_stop.store(false);
   std::signal(SIGINT, request_stop);
@@ -68,6 +68,7 @@ void run(const RunCommandOptions& options) {
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
   write_run_outputs(options.out, config, runs, status, reason);
+  if (options.force && options.no_report) remove_earlier_report(options.out);
   // The data is on disk; a report that cannot be drawn is a warning, not a failed run.
   std::string report_line;
   if (!options.no_report) {

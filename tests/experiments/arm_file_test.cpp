@@ -101,3 +101,22 @@ TEST_CASE("arm file: bad input names the file, line and key", "[arm-file][errors
     }
   }
 }
+
+TEST_CASE("arm file: a scalar gravity and an operating point that cannot be formed",
+          "[arm-file][errors]") {
+  // gravity: -9.81 was copied into both components, a vector of 13.9 m/s² at 45° (review).
+  CHECK_THAT(load_error(with("gravity: [0, 0]", "gravity: -9.81")),
+             Catch::Contains("arm.yaml:14") && Catch::Contains("key 'gravity'") &&
+                 Catch::Contains("a list of numbers"));
+  CHECK_THAT(load_error(with("gravity: [0, 0]", "gravity: [0, -9.81, 0]")),
+             Catch::Contains("key 'gravity'") && Catch::Contains("[g_x, g_y]"));
+  // The operating point's checks need the model: they come with the file's path too.
+  const sdre::test::TempDir dir;
+  const std::string path =
+      dir.write("arm.yaml", with("bias_tension: 5", "bias_tension: 5\n  stiffness: 15000"));
+  const sdre::ArmFile file = sdre::load_arm_file(path);
+  const sdre::ArmModel arm(file.parameters);
+  CHECK_THROWS_WITH(sdre::solve_file_operating_point(file, arm),
+                    Catch::Contains(path + ": operating point") &&
+                        Catch::Contains("exactly one of 'bias_tension' and 'stiffness'"));
+}

@@ -91,4 +91,15 @@ TEST_CASE("sdre care: bad input names the file and the key") {
   r = run("care --backend nope " + missing);
   CHECK(r.code == 2);
   CHECK(r.out.find("'schur', 'newton-kleinman'") != std::string::npos);
+  // A key given twice was read as its last value, and an unknown one ignored (review).
+  const std::string twice =
+      write("twice.json", R"({"A": [[1]], "B": [[1]], "Q": [[1]], "R": [[1]], "A": [[-1]]})");
+  r = run("care " + twice);
+  CHECK(r.code == 2);
+  CHECK(r.out.find("the key 'A' is given twice") != std::string::npos);
+  const std::string cross =
+      write("cross.json", R"({"A": [[1]], "B": [[1]], "Q": [[1]], "R": [[1]], "S": [[0.5]]})");
+  r = run("care " + cross);
+  CHECK(r.code == 2);
+  CHECK(r.out.find("unknown key 'S'") != std::string::npos);
 }

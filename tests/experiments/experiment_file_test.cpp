@@ -135,6 +135,29 @@ TEST_CASE("experiment file: bad input names the key and the line", "[experiment-
              Catch::Contains("plant.max_steps"));
 }
 
+TEST_CASE("experiment file: what the run would misread or trip over later is an error now",
+          "[experiment-file][errors]") {
+  // Each once passed the loader (review): a name that is a file of the output folder (the run
+  // then failed writing summary.json, leaving half its output), one too long for a folder, a
+  // misspelt backend (found after the first controller had run), and a duration the loop
+  // rounded to whole samples while summary.json kept the one asked for.
+  CHECK_THAT(load_error("name: LQR", "name: summary.json"),
+             Catch::Contains("controllers[1].name") && Catch::Contains("a file of the output"));
+  CHECK_THAT(load_error("name: LQR", "name: figures"), Catch::Contains("controllers[1].name"));
+  CHECK_THAT(load_error("name: LQR", "name: " + std::string(300, 'L')),
+             Catch::Contains("at most 128 characters"));
+  CHECK_THAT(load_error("backend: schur", "backend: shcur"),
+             Catch::Contains("experiment.yaml:") && Catch::Contains("controllers[1].backend") &&
+                 Catch::Contains("'schur', 'newton-kleinman', 'ipopt-lmi'"));
+  CHECK_THAT(load_error("duration: 1.0", "duration: 1.0005"),
+             Catch::Contains("scenario.duration") && Catch::Contains("whole number of sample"));
+  CHECK_NOTHROW(load_changed("duration: 1.0", "duration: 0.05"));  // 50.000000000000007 samples
+  // Without sample_time, a duration below the default's: the message names the duration.
+  CHECK_THAT(load_error("duration: 1.0, sample_time: 0.001", "duration: 0.0005"),
+             Catch::Contains("scenario.duration") && Catch::Contains("the default") &&
+                 !Catch::Contains("missing required key"));
+}
+
 TEST_CASE("experiment file: the certificate section", "[experiment-file][certificate]") {
   const std::string base =
       "arm: " + sdre::test::source_path("data/arms/nakayama2015-printed.yaml") +
