@@ -74,6 +74,27 @@ execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_
                 OUTPUT_VARIABLE SDRE_GIT_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
 if(NOT SDRE_GIT_REVISION)
   set(SDRE_GIT_REVISION unknown)
+else()
+  # A commit re-runs this configure step, so that the revision in the results files is the one
+  # built, not the one of the last configure: the build depends on HEAD and the branch it names.
+  foreach(ref HEAD packed-refs)
+    execute_process(COMMAND git rev-parse --git-path ${ref} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                    OUTPUT_VARIABLE ref_file OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+    list(APPEND sdre_git_files ${ref_file})
+  endforeach()
+  execute_process(COMMAND git rev-parse --symbolic-full-name HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                  OUTPUT_VARIABLE branch OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+  if(branch MATCHES "^refs/")
+    execute_process(COMMAND git rev-parse --git-path ${branch} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                    OUTPUT_VARIABLE ref_file OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+    list(APPEND sdre_git_files ${ref_file})
+  endif()
+  foreach(file IN LISTS sdre_git_files)
+    get_filename_component(file "${file}" ABSOLUTE BASE_DIR ${CMAKE_SOURCE_DIR})
+    if(EXISTS "${file}")
+      set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${file}")
+    endif()
+  endforeach()
 endif()
 configure_file(cmake/version.hpp.in ${CMAKE_BINARY_DIR}/generated/sdre/version.hpp @ONLY)
 

@@ -24,7 +24,17 @@ int main(int argc, char** argv) {
     try {
       app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
-      return app.exit(e);
+      // A first word that is no command reads as "a subcommand is required": name it.
+      if (argc > 1 && argv[1][0] != '-' && app.get_subcommands().empty()) {
+        std::string commands;
+        for (const CLI::App* c : app.get_subcommands({}))
+          commands += (commands.empty() ? "" : ", ") + c->get_name();
+        std::cerr << "sdre: error: unknown command '" << argv[1] << "'; the commands are "
+                  << commands << " (sdre --help)\n";
+        return 2;
+      }
+      // --help and --version exit 0; every command-line error 2, as the README says.
+      return app.exit(e) == 0 ? 0 : 2;
     }
     sdre::cli::end_program_after_success();
   } catch (const std::invalid_argument& e) {
