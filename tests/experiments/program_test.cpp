@@ -84,3 +84,17 @@ TEST_CASE("programs: sdre-full refuses a handover from another build", "[program
                                 Catch::Contains("that is sdre 0.0.0 (git 000000000000)"));
 }
 #endif
+
+TEST_CASE("programs: command-line errors exit 2, and an unknown command is named",
+          "[program][errors]") {
+  const auto unknown = sdre::test::run_sdre("frobnicate");
+  CHECK(unknown.exit_code == 2);
+  CHECK_THAT(unknown.output, Catch::Contains("unknown command 'frobnicate'") &&
+                                 Catch::Contains("model, run, certify, care, bench, tune"));
+  const auto missing = sdre::test::run_sdre("run");  // CLI11's own code was 106
+  CHECK(missing.exit_code == 2);
+  CHECK_THAT(missing.output, Catch::Contains("experiment is required"));
+  CHECK(sdre::test::run_sdre("run --bogus x.yaml --out o").exit_code == 2);
+  CHECK(sdre::test::run_sdre("--help").exit_code == 0);
+  CHECK(sdre::test::run_sdre("--version").exit_code == 0);
+}
