@@ -27,7 +27,7 @@ namespace {
 
 // The grid's smallest violating V overestimates the level wherever the violations reach closer
 // to the origin between grid points: on the paper's box a sliver at low speed (Δq2 = -7°,
-// Δq2' = 10°/s, V = 0.0037) lies between grid rows 100°/s apart and gave a level 3.7 times too
+// Δq2' = 10°/s, V = 0.0037) lies between grid rows 100°/s apart and gave a level 4.3 times too
 // large. Rays from the origin to the boundary points of a finer grid of the box (K points an
 // axis, the largest K with at most kMaxRays boundary points), each stepped out in kSteps and
 // stopped at its first violation (or unsolved point), whose crossing is bisected; the level is the
