@@ -23,9 +23,14 @@ namespace sdre {
 namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
-// Every constraint of a failed evaluation: above any run that is not absurd (a limit exceeded by
-// 1,000 of its scale units), so that the optimisers see failure as the worst violation.
-constexpr double kFailedG = 1e3;
+// What the optimisers see of a failed evaluation: every g = 10 and J = 10 durations. Values that
+// dominate every valid run (J twice the largest a valid run can have, g = 1000) were tried: on
+// tune.yaml ISRES then found no feasible point with any of six seeds (nor with 2.5 times the
+// budget), against the documented 3 with these (seed 1; experiments/nakayama2015/TUNING.md). The
+// failure region borders the fast designs, and a cliff there keeps the search away. The reports and
+// the local stages' starts rank failures last (better_evaluation).
+constexpr double kFailedG = 10.0;
+constexpr double kFailedDurations = 10.0;
 
 std::string to_string(QGrouping g) {
   switch (g) {
@@ -709,7 +714,7 @@ TuningEvaluation TuningEvaluator::evaluate(const Eigen::VectorXd& x, int threads
   if (e.failed || !std::isfinite(e.objective)) {
     e.failed = true;
     if (e.reason.empty()) e.reason = "the objective is not finite";
-    e.objective = failed_objective(s);
+    e.objective = kFailedDurations * s.experiment.scenario.duration;
     e.settling_time_s.reset();
     for (auto& c : e.constraints) c.g = kFailedG;
   }
@@ -721,21 +726,6 @@ TuningEvaluation TuningEvaluator::evaluate(const Eigen::VectorXd& x, int threads
 // ------------------------------------------------------------------------------------------
 // The study
 // ------------------------------------------------------------------------------------------
-
-double failed_objective(const TuningStudyConfig& s) {
-  // A run that neither fails nor diverges keeps every |Δq_j| <= divergence_factor e0, so its
-  // refined settling time is at most duration · divergence_factor / settling_band, and its ITAE
-  // at most N · divergence_factor · e0 · duration² / 2 (e0 its largest initial error).
-  const ScenarioConfig& sc = s.experiment.scenario;
-  double e0 = 0.0;
-  for (const InitialState& st : s.initial_states) {
-    e0 = std::max(e0, (st.q - sc.q_target).cwiseAbs().maxCoeff());
-  }
-  const double d = sc.duration, joints = static_cast<double>(sc.q_target.size());
-  const double bound = d * s.divergence_factor / sc.settling_band +
-                       s.itae_weight * joints * s.divergence_factor * e0 * d * d / 2;
-  return 2.0 * bound + d;
-}
 
 bool less_violating(const TuningEvaluation& a, const TuningEvaluation& b) {
   if (a.failed != b.failed) return !a.failed;

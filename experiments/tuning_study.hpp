@@ -34,9 +34,11 @@
 // A failed evaluation — the controller cannot start, an SDRE solve fails at some sample (a
 // fallback gain was used), the integrator fails, or the run diverges (some |Δq_j| beyond
 // divergence_factor times the largest initial error; the run is abandoned there) — is recorded
-// with its reason and scored below every evaluation that did not fail: J = failed_objective(),
-// above any J a run that neither fails nor diverges can have, and every g = 1,000; the rankings
-// (best point, least violating, starts of local stages) put it after every one that did not.
+// with its reason; the optimisers see J = 10 · duration and every g = 10, and the rankings (best
+// point, least violating, starts of local stages) put it after every evaluation that did not
+// fail. A valid run can look worse to an optimiser (a run that never settles has J up to
+// duration · divergence_factor / settling_band): values that dominate every valid run kept ISRES
+// from the feasible set of tune.yaml (tuning_study.cpp).
 //
 // Parallelism and reproducibility. NLopt calls the objective serially, so the parallelism is
 // (1) the initial states of one point, run on threads at once, and (2) a stage's `starts`
@@ -213,11 +215,6 @@ bool better_evaluation(const TuningEvaluation& a, std::size_t ia, const TuningEv
 
 // The order of TuningResult::least_violating: failed ones last, then by violation and J.
 bool less_violating(const TuningEvaluation& a, const TuningEvaluation& b);
-
-// J of a failed evaluation: twice the largest J a run that neither fails nor diverges can have
-// (duration · divergence_factor / settling_band + itae_weight · N · divergence_factor · e0 ·
-// duration² / 2), plus the duration.
-double failed_objective(const TuningStudyConfig& study);
 
 // An experiment file with two controllers, "tuned" (the weights of `tuned`) and "baseline", on
 // the study's scenario for initial state 0 and its plant, every number with 17 significant

@@ -186,8 +186,8 @@ TEST_CASE("tuning: a failed evaluation is recorded with its reason and scored in
   CHECK(e.failed);
   CHECK_FALSE(e.feasible);
   CHECK_FALSE(e.reason.empty());
-  CHECK(e.objective == sdre::failed_objective(study));
-  CHECK(e.constraints[0].g == 1e3);
+  CHECK(e.objective == 10.0 * 0.1);
+  CHECK(e.constraints[0].g == 10.0);
 }
 
 TEST_CASE("tuning: a baseline that is not a point of the grouped weights is an error",
@@ -209,7 +209,8 @@ TEST_CASE("tuning: a baseline that is not a point of the grouped weights is an e
 
 TEST_CASE("tuning: a failed evaluation ranks below every one that did not fail", "[tuning]") {
   // The review's case: a valid run that never settles and exceeds a limit 40 times its scale
-  // once looked better than a diverged one (J 6.66 against 10 durations, g 40 against 10).
+  // (J 6.66 against 10 durations, g 40 against 10) was ranked below a diverged one, which could
+  // then be reported as the least violating point and start a COBYLA stage.
   const Files f(
       "experiment: e.yaml\nweights: {Q: shared, Q_log10: [-5, 3]}\n"
       "constraints: {peak_tension_N: 1}\n"
@@ -220,15 +221,14 @@ TEST_CASE("tuning: a failed evaluation ranks below every one that did not fail",
   const auto valid = evaluator.evaluate(Eigen::VectorXd::Constant(1, -5.0), 1);  // Q/R = 1e-6
   REQUIRE_FALSE(valid.failed);
   REQUIRE_FALSE(valid.settling_time_s.has_value());  // 20 ms: far from settled
-  CHECK(valid.objective < sdre::failed_objective(study));
-  CHECK(valid.constraints[0].g < 1e3);
+  CHECK(valid.objective > 10.0 * 0.02);              // to an optimiser, worse than a failure
   sdre::TuningEvaluation failed = valid;
   failed.failed = true;
-  failed.objective = sdre::failed_objective(study);
-  for (auto& c : failed.constraints) c.g = 1e3;
-  sdre::TuningEvaluation worse = valid;  // valid, but further off than the failure's penalty
-  worse.objective = 2 * failed.objective;
-  for (auto& c : worse.constraints) c.g = 2e3;
+  failed.objective = 10.0 * 0.02;
+  for (auto& c : failed.constraints) c.g = 10.0;
+  REQUIRE(valid.constraints[0].g > 10.0);  // 1 N: exceeded far beyond the failure's g
+  sdre::TuningEvaluation worse = valid;    // valid, and further off still
+  for (auto& c : worse.constraints) c.g += 30.0;
   CHECK(sdre::better_evaluation(worse, 1, failed, 0));
   CHECK_FALSE(sdre::better_evaluation(failed, 0, worse, 1));
   CHECK(sdre::less_violating(worse, failed));
