@@ -78,8 +78,22 @@ CareProblemFile parse_care_problem(const std::string& text, const std::string& f
                                   "'; expected only A, B, Q, R (no cross term S)");
     }
   }
-  return {read_matrix(doc, file, "A"), read_matrix(doc, file, "B"), read_matrix(doc, file, "Q"),
-          read_matrix(doc, file, "R")};
+  CareProblemFile p{read_matrix(doc, file, "A"), read_matrix(doc, file, "B"),
+                    read_matrix(doc, file, "Q"), read_matrix(doc, file, "R")};
+  const auto shape = [](const Eigen::MatrixXd& m) {
+    return std::to_string(m.rows()) + "×" + std::to_string(m.cols());
+  };
+  const Eigen::Index n = p.A.rows(), m = p.B.cols();
+  const auto bad = [&](const char* key, const Eigen::MatrixXd& x, const std::string& expected) {
+    throw std::invalid_argument(file + ": '" + key + "' is " + shape(x) + "; expected " + expected);
+  };
+  if (p.A.cols() != n) bad("A", p.A, "a square matrix");
+  if (p.B.rows() != n) bad("B", p.B, std::to_string(n) + " rows, as A");
+  if (p.Q.rows() != n || p.Q.cols() != n) bad("Q", p.Q, shape(p.A) + ", as A");
+  if (p.R.rows() != m || p.R.cols() != m)
+    bad("R", p.R,
+        std::to_string(m) + "×" + std::to_string(m) + " (B has " + std::to_string(m) + " columns)");
+  return p;
 }
 
 }  // namespace sdre

@@ -10,9 +10,10 @@ struct CareProblemFile {
   Eigen::MatrixXd A, B, Q, R;
 };
 
-// Parses the file's text; `file` names it in messages. Bad JSON, a missing key, a ragged or empty
-// matrix or a non-number throws std::invalid_argument naming the file and the key. The sizes are
-// checked by the Riccati solver (a mismatch is a status, not an exception).
+// Parses the file's text; `file` names it in messages. Bad JSON, a missing, unknown or repeated
+// key, a ragged or empty matrix, a non-number, or sizes that do not fit together (A n×n, B n×m,
+// Q n×n, R m×m) throws std::invalid_argument naming the file and the key: bad input, where the
+// Riccati solver's own size check (a status) is for its programmatic callers.
 CareProblemFile parse_care_problem(const std::string& text, const std::string& file);
 
 }  // namespace sdre

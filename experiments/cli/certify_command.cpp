@@ -47,6 +47,10 @@ const ControllerConfig& certified_controller(const ExperimentConfig& config) {
 }
 
 Eigen::VectorXd parse_state(const std::string& text, int n) {
+  // getline drops what follows a last comma: "0,0,0,0," would read as four numbers.
+  if (!text.empty() && text.back() == ',')
+    throw std::invalid_argument("--state: '" + text + "' ends with a comma; expected " +
+                                std::to_string(n) + " comma-separated numbers");
   std::vector<double> values;
   std::stringstream in(text);
   std::string item;

@@ -102,4 +102,15 @@ TEST_CASE("sdre care: bad input names the file and the key") {
   r = run("care " + cross);
   CHECK(r.code == 2);
   CHECK(r.out.find("unknown key 'S'") != std::string::npos);
+  // Sizes that do not fit are bad input too (was: exit 1, "failed", no file named).
+  const std::string wide =
+      write("wide.json", R"({"A": [[1,2,3]], "B": [[1]], "Q": [[1]], "R": [[1]]})");
+  r = run("care " + wide);
+  CHECK(r.code == 2);
+  CHECK(r.out.find(wide + ": 'A' is 1×3; expected a square matrix") != std::string::npos);
+  const std::string r_size =
+      write("r_size.json", R"({"A": [[1]], "B": [[1, 0]], "Q": [[1]], "R": [[1]]})");
+  r = run("care " + r_size);
+  CHECK(r.code == 2);
+  CHECK(r.out.find("'R' is 1×1; expected 2×2 (B has 2 columns)") != std::string::npos);
 }

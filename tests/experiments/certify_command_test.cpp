@@ -46,6 +46,10 @@ TEST_CASE("sdre certify --state --json: Theorem 2.1 at one state", "[cli][certif
   const auto short_state = sdre::test::run_sdre("certify " + experiment(dir, "") + " --state 0,1");
   CHECK(short_state.exit_code == 2);
   CHECK_THAT(short_state.output, Catch::Contains("expected 4"));
+  const auto trailing =  // read as four numbers before
+      sdre::test::run_sdre("certify " + experiment(dir, "") + " --state 0,-0.5,0,0,");
+  CHECK(trailing.exit_code == 2);
+  CHECK_THAT(trailing.output, Catch::Contains("ends with a comma"));
   const auto no_section =
       sdre::test::run_sdre("certify " + experiment(dir, "") + " --out " + dir.path("o"));
   CHECK(no_section.exit_code == 2);
