@@ -304,10 +304,11 @@ void certify_out(const ExperimentConfig& config, const CertifyOptions& options) 
     }
     return out;
   };
-  std::ostringstream resolution;
+  std::ostringstream grid_text, resolution;
   for (std::size_t a = 0; a < map.axes.size(); ++a)
-    resolution << (a ? " × " : "") << config.certificate.grid[a];
-  resolution << " grid over the box and " << map.roa_rays
+    grid_text << (a ? " × " : "") << config.certificate.grid[a];
+  grid_text << " grid over the box";
+  resolution << grid_text.str() << " and " << map.roa_rays
              << " rays from the origin to the boundary points of a finer grid ("
              << map.roa_ray_steps
              << " steps each, the first violation bisected); the other states at zero";
@@ -394,7 +395,7 @@ void certify_out(const ExperimentConfig& config, const CertifyOptions& options) 
         "on that slice."}}};
   write_file_atomically(options.out + "/certificate.json", certificate.dump(1) + "\n");
   const ReportResult report = write_certificate_report(options.out);
-  std::cout << "certificate: " << controller.name << " over " << resolution.str() << "\n"
+  std::cout << "certificate: " << controller.name << " over the " << grid_text.str() << "\n"
             << "  worst lambda_max(DeltaX) = " << worst_value << " at "
             << named(config, worst_state).dump() << "\n"
             << "  DeltaX < 0 on " << 100 * map.certified_fraction
