@@ -77,7 +77,8 @@ if(NOT SDRE_GIT_REVISION)
 else()
   # A commit re-runs this configure step, so that the revision in the results files is the one
   # built, not the one of the last configure: the build depends on HEAD and the branch it names.
-  foreach(ref HEAD packed-refs)
+  # logs/HEAD (the reflog) changes with every commit, also when the branch is only in packed-refs.
+  foreach(ref HEAD logs/HEAD packed-refs)
     execute_process(COMMAND git rev-parse --git-path ${ref} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
                     OUTPUT_VARIABLE ref_file OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
     list(APPEND sdre_git_files ${ref_file})

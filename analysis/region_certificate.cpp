@@ -66,12 +66,14 @@ void refine_roa_along_rays(CertificateEvaluator& evaluator, RegionMap& map, int 
     return !p.ok() || p.xDx >= 0.0;
   };
   for (const Eigen::VectorXd& end : ends) {
+    if (end.isZero(0.0)) continue;  // the origin on the box's boundary: no direction
     ++map.roa_rays;
     double inside = 0.0;  // the last fraction of the ray with xᵀΔXx < 0
     for (int step = 1; step <= kSteps; ++step) {
       const double s = static_cast<double>(step) / kSteps;
       double v = 0.0;
       if (!violates(s * end, v)) {
+        if (step == kSteps) map.roa_boundary_level = std::min(map.roa_boundary_level, v);
         if (v > best) break;
         inside = s;
         continue;

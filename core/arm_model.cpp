@@ -142,12 +142,12 @@ ArmModel::ArmModel(ArmParameters parameters)
     require(std::isfinite(link.mass) && link.mass > 0, name + ".mass must be positive");
     require(std::isfinite(link.inertia) && link.inertia >= 0,
             name + ".inertia must be non-negative");
-    // I_i + m_i c_i^2 is the link's inertia about its own joint; with it 0 the joint's row of the
-    // mass matrix is zero (for the last link) and M is singular.
-    require(link.inertia + link.mass * link.com_distance * link.com_distance > 0,
+    // I + m c² is the last link's inertia about its joint; with it 0 that joint's row of the mass
+    // matrix is zero and M singular (an inner link still carries the links beyond it).
+    require(i + 1 < n || link.inertia + link.mass * link.com_distance * link.com_distance > 0,
             name +
-                " has no inertia about its joint (com and inertia both 0): the mass matrix "
-                "would be singular");
+                " (the last link) has no inertia about its joint (com and inertia both 0): the "
+                "mass matrix would be singular");
   }
   require(p.damping.rows() == n && p.damping.cols() == n, "damping must be " + std::to_string(n) +
                                                               "×" + std::to_string(n) + ", got " +

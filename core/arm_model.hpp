@@ -70,7 +70,7 @@ struct ArmDynamicsWorkspace {
 class ArmModel {
  public:
   // Validates sizes and signs (throws std::invalid_argument naming the parameter): N ≥ 1 link,
-  // positive masses and lengths, non-negative inertias and centre-of-mass distances with each
+  // positive masses and lengths, non-negative inertias and centre-of-mass distances with the last
   // link's inertia about its joint I + m c² positive, D N×N, J_t M×N with M > N and rank N, R_a
   // positive, M entries.
   explicit ArmModel(ArmParameters parameters);

@@ -229,10 +229,16 @@ double NstCurve::elongation_for_stiffness(double stiffness) const {
     if (previous < 0.0 && g >= 0.0) {
       const auto [below, above] =
           bisect([&](double x) { return this->stiffness(x) - stiffness; }, previous_l, l);
-      const double found = 0.5 * (below + above);
+      const auto misses = [&](double x) {
+        return std::abs(this->stiffness(x) - stiffness) > 1e-6 * stiffness;
+      };
+      double found = 0.5 * (below + above);
+      // A bracket that shrank onto l = 0 (a slope reached at once) has its middle round to 0,
+      // which is slack; its upper end is on the slope.
+      if (misses(found) && !misses(above)) found = above;
       // The slope is not continuous where the tension leaves zero: a target inside that jump is
       // bracketed by it, and reached nowhere.
-      if (std::abs(this->stiffness(found) - stiffness) > 1e-6 * stiffness) {
+      if (misses(found)) {
         std::ostringstream msg;
         msg << "tendon stiffness " << stiffness << " N/m is not reached on the NST: its slope "
             << "jumps from " << this->stiffness(below) << " to " << this->stiffness(above)

@@ -105,3 +105,17 @@ TEST_CASE("region certificate: no level for a box without the origin", "[certifi
   CHECK_FALSE(map.roa_level.has_value());
   CHECK_THAT(map.roa_limited_by, Catch::Contains("does not contain the origin"));
 }
+
+TEST_CASE("region certificate: the origin on the box's boundary is no ray",
+          "[certificate][region]") {
+  // Δq2 in [0, 45]°: the origin is a corner of the finer grid the rays go to. Its ray is the
+  // origin itself, where xᵀΔXx = 0 once read as a violation at V = 0: no level (review).
+  const sdre::BilinearModel model = paper_model();
+  sdre::CertificateEvaluator evaluator(model, 1e-3 * Eigen::MatrixXd::Identity(4, 4),
+                                       10 * Eigen::MatrixXd::Identity(6, 6), "schur");
+  const auto map = sdre::evaluate_region(
+      evaluator, {{1, 0.0, 45 * kDeg, 21}, {3, -1000 * kDeg, 1000 * kDeg, 20}});
+  REQUIRE(map.roa_level.has_value());
+  CHECK(*map.roa_level > 0.0);
+  CHECK(map.roa_rays == 1023);  // 1,024 boundary points less the origin
+}

@@ -213,9 +213,15 @@ TEST_CASE("arm: invalid parameters name what is wrong", "[arm][errors]") {
     // com 0 and inertia 0: the last link's row of M is zero, and M singular.
     p.links[2].com_distance = 0.0;
     p.links[2].inertia = 0.0;
-    CHECK_THROWS_WITH(ArmModel(p), Catch::Contains("links[2] has no inertia about its joint"));
+    CHECK_THROWS_WITH(ArmModel(p),
+                      Catch::Contains("links[2] (the last link) has no inertia about its joint"));
     p.links[2].inertia = 1e-4;  // a point at the joint, but a body: fine
     CHECK_NOTHROW(ArmModel(p));
+    p.links[0].com_distance = 0.0;  // an inner link carries the links beyond it: M is regular
+    p.links[0].inertia = 0.0;
+    const ArmModel inner(p);
+    const Eigen::VectorXd q = Eigen::VectorXd::Constant(3, 0.3);
+    CHECK(inner.mass_matrix(q).ldlt().vectorD().minCoeff() > 0.0);
   }
   SECTION("damping size") {
     p.damping = Eigen::Matrix2d::Identity();

@@ -154,6 +154,10 @@ TEST_CASE("NST curve: a stiffness inside the slope's jump is not reached", "[nst
   }
   const double l = curve.elongation_for_stiffness(500.0);  // just above the jump: reached
   CHECK(curve.stiffness(l) == Approx(500.0).epsilon(1e-10));
+  // A linear curve has its slope from l = 0 on: the bracket shrinks onto 0, whose middle rounds
+  // to 0 (slack), but the slope is reached (review).
+  const NstCurve linear({{0.0, 1000.0}, 0.0, 0.01, OutOfRangePolicy::kEndSlope});
+  CHECK(linear.stiffness(linear.elongation_for_stiffness(1000.0)) == 1000.0);
 }
 
 TEST_CASE("NST curve: invalid curves are rejected", "[nst][errors]") {

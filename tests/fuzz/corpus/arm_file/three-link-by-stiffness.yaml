@@ -5,7 +5,7 @@ links:
   - {length: 0.15, com: 0.07, mass: 0.3, inertia: 0.002}
 mass_matrix: planar-serial
 damping: [[0.02, 0, 0], [0, 0.015, 0], [0, 0, 0.01]]
-gravity: [0, -9.81]
+gravity: [0, 0]                # equal stiffnesses give equal tensions, which hold no gravity
 tendons:
   jacobian_scale: 0.02
   jacobian: [[-1, 0, 0], [1, -1, 0], [0, 1, -1], [0, 0, 1]]
@@ -16,4 +16,4 @@ nst:
   out_of_range: end-slope
 operating_point:
   q: [0.1, 0.2, -0.3]
-  stiffness: [400, 400, 400, 400]
+  stiffness: [600, 600, 600, 600]
