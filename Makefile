@@ -61,6 +61,9 @@ bench-loop: build
 # The whole suite under AddressSanitizer + UndefinedBehaviorSanitizer (CMakePresets.json preset
 # asan-ubsan, tree build-asan; the test preset sets ASAN/UBSAN/LSAN_OPTIONS so that any report
 # fails its test, with the third-party leak suppressions of tests/sanitizers/lsan.supp).
+# intercept_tls_get_addr=0: LeakSanitizer's tracer misreads a dynamic TLS block's range with
+# Debian 12's glibc and crashes at exit after a test has passed ("Tracer caught signal 11",
+# "DTLS 7 at 0x000000000479"; google/sanitizers#1322). It then scans static TLS only.
 test-sanitize: deps
 	@cmake --preset asan-ubsan > /dev/null
 	@cmake --build --preset asan-ubsan -j $(JOBS) -- --no-print-directory
