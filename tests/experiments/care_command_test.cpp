@@ -36,6 +36,17 @@ std::string write(const std::string& name, const std::string& text) {
   return p.string();
 }
 
+// `sdre care` of a file with this text: exit 2 with `message` (and the file's path, if asked).
+void refused(const std::string& name, const std::string& text, const std::string& message,
+             bool names_file = false) {
+  const std::string file = write(name, text);
+  const Run r = run("care " + file);
+  INFO(r.out);
+  CHECK(r.code == 2);
+  CHECK(r.out.find(message) != std::string::npos);
+  if (names_file) CHECK(r.out.find(file) != std::string::npos);
+}
+
 }  // namespace
 
 TEST_CASE("sdre care --json prints X, K, residual, iterations, status, seconds") {
@@ -92,25 +103,13 @@ TEST_CASE("sdre care: bad input names the file and the key") {
   CHECK(r.code == 2);
   CHECK(r.out.find("'schur', 'newton-kleinman'") != std::string::npos);
   // A key given twice was read as its last value, and an unknown one ignored (review).
-  const std::string twice =
-      write("twice.json", R"({"A": [[1]], "B": [[1]], "Q": [[1]], "R": [[1]], "A": [[-1]]})");
-  r = run("care " + twice);
-  CHECK(r.code == 2);
-  CHECK(r.out.find("the key 'A' is given twice") != std::string::npos);
-  const std::string cross =
-      write("cross.json", R"({"A": [[1]], "B": [[1]], "Q": [[1]], "R": [[1]], "S": [[0.5]]})");
-  r = run("care " + cross);
-  CHECK(r.code == 2);
-  CHECK(r.out.find("unknown key 'S'") != std::string::npos);
+  refused("twice.json", R"({"A": [[1]], "B": [[1]], "Q": [[1]], "R": [[1]], "A": [[-1]]})",
+          "the key 'A' is given twice");
+  refused("cross.json", R"({"A": [[1]], "B": [[1]], "Q": [[1]], "R": [[1]], "S": [[0.5]]})",
+          "unknown key 'S'");
   // Sizes that do not fit are bad input too (was: exit 1, "failed", no file named).
-  const std::string wide =
-      write("wide.json", R"({"A": [[1,2,3]], "B": [[1]], "Q": [[1]], "R": [[1]]})");
-  r = run("care " + wide);
-  CHECK(r.code == 2);
-  CHECK(r.out.find(wide + ": 'A' is 1×3; expected a square matrix") != std::string::npos);
-  const std::string r_size =
-      write("r_size.json", R"({"A": [[1]], "B": [[1, 0]], "Q": [[1]], "R": [[1]]})");
-  r = run("care " + r_size);
-  CHECK(r.code == 2);
-  CHECK(r.out.find("'R' is 1×1; expected 2×2 (B has 2 columns)") != std::string::npos);
+  refused("wide.json", R"({"A": [[1,2,3]], "B": [[1]], "Q": [[1]], "R": [[1]]})",
+          "wide.json: 'A' is 1×3; expected a square matrix", true);
+  refused("r_size.json", R"({"A": [[1]], "B": [[1, 0]], "Q": [[1]], "R": [[1]]})",
+          "'R' is 1×1; expected 2×2 (B has 2 columns)");
 }

@@ -17,6 +17,22 @@ std::string experiment(const sdre::test::TempDir& dir, const std::string& certif
           "  - {name: LQR, kind: lqr, backend: schur, Q: 0.001, R: 10}\n" +
           certificate);
 }
+struct CertifyOut {
+  sdre::test::CommandResult result;
+  nlohmann::json certificate;
+};
+
+// `sdre certify` of the experiment with this certificate section, --out DIR/cert: exit 0 required,
+// and certificate.json read back.
+CertifyOut certify_out(const sdre::test::TempDir& dir, const std::string& certificate) {
+  const std::string file = experiment(dir, certificate);
+  CertifyOut out{sdre::test::run_sdre("certify " + file + " --out " + dir.path("cert")), {}};
+  INFO(out.result.output);
+  REQUIRE(out.result.exit_code == 0);
+  std::ifstream in(dir.path("cert") + "/certificate.json");
+  out.certificate = nlohmann::json::parse(in);
+  return out;
+}
 }  // namespace
 
 TEST_CASE("sdre certify --state --json: Theorem 2.1 at one state", "[cli][certify]") {
@@ -58,15 +74,10 @@ TEST_CASE("sdre certify --state --json: Theorem 2.1 at one state", "[cli][certif
 
 TEST_CASE("sdre certify --out writes certificate.json over the box", "[cli][certify]") {
   const sdre::test::TempDir dir;
-  const std::string file =
-      experiment(dir,
-                 "certificate:\n  region: {dq_2_deg: [-90, 45], dqdot_2_deg_s: [-3000, 3000]}\n  "
-                 "grid: [7, 5]\n  multistart: 2\n");
-  const auto result = sdre::test::run_sdre("certify " + file + " --out " + dir.path("cert"));
-  INFO(result.output);
-  REQUIRE(result.exit_code == 0);
-  std::ifstream in(dir.path("cert") + "/certificate.json");
-  const auto j = nlohmann::json::parse(in);
+  const auto [result, j] =
+      certify_out(dir,
+                  "certificate:\n  region: {dq_2_deg: [-90, 45], dqdot_2_deg_s: [-3000, 3000]}\n  "
+                  "grid: [7, 5]\n  multistart: 2\n");
   const auto& region = j["region"];
   CHECK(region["lambda_max"].size() == 7);
   CHECK(region["lambda_max"][0].size() == 5);
@@ -90,15 +101,11 @@ TEST_CASE("sdre certify --out: a box whose grid ends round outside it in the sea
   // With Δq2' in [-100, 100]°/s on 21 points, (x - lower) / (upper - lower) gives 1 + 2^-52 at
   // the upper end: the worst-case search once refused that start and lost the run.
   const sdre::test::TempDir dir;
-  const std::string file =
-      experiment(dir,
-                 "certificate:\n  region: {dq_2_deg: [-90, 45], dqdot_2_deg_s: [-100, 100]}\n  "
-                 "grid: [28, 21]\n  multistart: 8\n");
-  const auto result = sdre::test::run_sdre("certify " + file + " --out " + dir.path("cert"));
-  INFO(result.output);
-  REQUIRE(result.exit_code == 0);
-  std::ifstream in(dir.path("cert") + "/certificate.json");
-  const auto j = nlohmann::json::parse(in);
+  const nlohmann::json j =
+      certify_out(dir,
+                  "certificate:\n  region: {dq_2_deg: [-90, 45], dqdot_2_deg_s: [-100, 100]}\n  "
+                  "grid: [28, 21]\n  multistart: 8\n")
+          .certificate;
   CHECK(j["region"]["spans_state"] == false);  // two of the four states
   CHECK(j["region"]["initial_state_in_box"] == true);
   CHECK_THAT(j["region"]["roa_resolution"].get<std::string>(), Catch::Contains("1024 rays"));

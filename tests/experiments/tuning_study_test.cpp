@@ -38,6 +38,12 @@ std::string study_text(const std::string& extra = "",
          extra + "stages:\n" + stages;
 }
 
+// One shared Q weight (one decision variable) with one constraint, for single evaluations.
+std::string shared_q_study(const std::string& constraint) {
+  return "experiment: e.yaml\nweights: {Q: shared, Q_log10: [-5, 3]}\nconstraints: {" + constraint +
+         "}\nstages: [{algorithm: LN_SBPLX, max_evaluations: 3}]\n";
+}
+
 struct Files {
   sdre::test::TempDir dir;
   std::string study;
@@ -175,11 +181,7 @@ TEST_CASE("tuning: runs on threads sharing one setup repeat the serial runs bit 
 
 TEST_CASE("tuning: a failed evaluation is recorded with its reason and scored infeasible",
           "[tuning]") {
-  const Files f(
-      "experiment: e.yaml\nweights: {Q: shared, Q_log10: [-5, 3]}\n"
-      "constraints: {peak_tension_N: 200}\n"
-      "stages: [{algorithm: LN_SBPLX, max_evaluations: 3}]\n",
-      experiment_text("nonlinear", "0.1"));
+  const Files f(shared_q_study("peak_tension_N: 200"), experiment_text("nonlinear", "0.1"));
   const auto study = sdre::load_tuning_study(f.study);
   const sdre::TuningEvaluator evaluator(study);
   const auto e = evaluator.evaluate(Eigen::VectorXd::Constant(1, 3.0), 1);  // Q/R = 100
@@ -211,11 +213,7 @@ TEST_CASE("tuning: a failed evaluation ranks below every one that did not fail",
   // The review's case: a valid run that never settles and exceeds a limit 40 times its scale
   // (J 6.66 against 10 durations, g 40 against 10) was ranked below a diverged one, which could
   // then be reported as the least violating point and start a COBYLA stage.
-  const Files f(
-      "experiment: e.yaml\nweights: {Q: shared, Q_log10: [-5, 3]}\n"
-      "constraints: {peak_tension_N: 1}\n"
-      "stages: [{algorithm: LN_SBPLX, max_evaluations: 3}]\n",
-      experiment_text("bilinear", "0.02"));
+  const Files f(shared_q_study("peak_tension_N: 1"), experiment_text("bilinear", "0.02"));
   const auto study = sdre::load_tuning_study(f.study);
   const sdre::TuningEvaluator evaluator(study);
   const auto valid = evaluator.evaluate(Eigen::VectorXd::Constant(1, -5.0), 1);  // Q/R = 1e-6
