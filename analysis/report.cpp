@@ -99,7 +99,15 @@ ReportResult launch_report_script(const std::string& script_name, const std::str
       return report;
     }
     script = found.path;
+    // An earlier report would read as this one's if the script fails or writes none.
+    const std::filesystem::path html = std::filesystem::path(dir) / html_name;
     std::error_code ec;
+    std::filesystem::remove(html, ec);
+    if (ec) {
+      report.message =
+          prefix + ": cannot remove the earlier " + html.string() + " (" + ec.message() + ")";
+      return report;
+    }
     const ProcessResult run = run_capturing_stderr({SDRE_SYSTEM_PYTHON, script, dir});
     report.message = trimmed(run.stderr_text);
     if (!run.started) {
@@ -115,7 +123,6 @@ ReportResult launch_report_script(const std::string& script_name, const std::str
       }
       return report;
     }
-    const std::filesystem::path html = std::filesystem::path(dir) / html_name;
     if (!std::filesystem::is_regular_file(html, ec)) {
       report.message = prefix + ": " + script + " succeeded but wrote no " + html.string();
       return report;

@@ -32,8 +32,8 @@ namespace detail {
 // The launcher every report shares (run, certificate, tuning) (defined in report.cpp): finds
 // script_name (e.g. "plots/run_report.py") with locate_resource, runs SDRE_SYSTEM_PYTHON on it
 // with dir as its argument via posix_spawn, then checks that
-// dir/html_name exists. Messages that are not the script's own start with "<prefix>: ". Never
-// throws.
+// dir/html_name exists (an earlier one is removed before the script runs, so it is this run's).
+// Messages that are not the script's own start with "<prefix>: ". Never throws.
 ReportResult launch_report_script(const std::string& script_name, const std::string& dir,
                                   const std::string& html_name, const std::string& prefix) noexcept;
 

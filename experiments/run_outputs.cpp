@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
@@ -41,6 +42,24 @@ void remove_earlier_report(const std::string& dir) {
   ::unlink((folder / "report.html").c_str());  // a missing one is fine
   std::error_code ec;
   if (fs::is_directory(folder / "figures", ec)) fs::remove_all(folder / "figures", ec);
+}
+
+std::vector<std::string> remove_stale_controller_folders(const std::string& dir,
+                                                         const std::vector<ControllerRun>& runs) {
+  namespace fs = std::filesystem;
+  std::vector<std::string> removed;
+  std::error_code ec;
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (!it->is_directory(ec) || name == "figures") continue;
+    const bool in_this_run = std::any_of(
+        runs.begin(), runs.end(), [&](const ControllerRun& r) { return r.config.name == name; });
+    if (in_this_run || !fs::is_regular_file(it->path() / "trajectory.csv", ec)) continue;
+    removed.push_back(name);
+  }
+  // Removed after the walk: the iterator is not valid across removals of its entries.
+  for (const std::string& name : removed) fs::remove_all(fs::path(dir) / name);
+  return removed;
 }
 
 std::string trajectory_csv_path(const std::string& dir, const std::string& controller) {

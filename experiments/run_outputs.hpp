@@ -17,11 +17,18 @@ void prepare_output_directory(const std::string& dir, bool force);
 nlohmann::json run_summary(const ExperimentConfig& config, const std::vector<ControllerRun>& runs,
                            RunStatus status, const std::string& reason);
 
+// With --force: removes the report.html and figures/ of an earlier run in `dir`, which would
+// otherwise describe other results than the new summary.json (a report drawn after it is new).
+void remove_earlier_report(const std::string& dir);
+
+// With --force: removes each folder of `dir` that holds a trajectory.csv and is not one of
+// `runs` (an earlier run's controller, which the new summary.json does not list). Other files
+// and folders stay. Returns the folders removed.
+std::vector<std::string> remove_stale_controller_folders(const std::string& dir,
+                                                         const std::vector<ControllerRun>& runs);
+
 // DIR/<controller>/trajectory.csv, its folder created (std::filesystem::filesystem_error if it
 // cannot be).
-// With --force and --no-report: removes the report.html and figures/ of an earlier run in `dir`,
-// which would otherwise describe other results than the new summary.json.
-void remove_earlier_report(const std::string& dir);
 std::string trajectory_csv_path(const std::string& dir, const std::string& controller);
 
 // Writes every controller's trajectory that the run did not write already

@@ -68,7 +68,10 @@ void run(const RunCommandOptions& options) {
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
   write_run_outputs(options.out, config, runs, status, reason);
-  if (options.force && options.no_report) remove_earlier_report(options.out);
+  if (options.force) {  // what an earlier run left would sit beside the new summary.json
+    remove_stale_controller_folders(options.out, runs);
+    remove_earlier_report(options.out);
+  }
   // The data is on disk; a report that cannot be drawn is a warning, not a failed run.
   std::string report_line;
   if (!options.no_report) {

@@ -160,6 +160,18 @@ TEST_CASE("write_run_report: a missing summary.json is a status naming the file"
   CHECK_FALSE(std::filesystem::exists(dir.path("report.html")));
 }
 
+TEST_CASE("write_run_report: a report that fails leaves no earlier report.html behind",
+          "[report][errors]") {
+  sdre::test::TempDir dir;
+  write_run(dir);
+  dir.write("report.html", "<p>the report of an earlier run</p>\n");
+  dir.write("summary.json", R"({"status": "complete", )");  // the new run's, not JSON
+  const sdre::ReportResult result = sdre::write_run_report(dir.path());
+  CHECK_FALSE(result.ok);
+  CHECK_THAT(result.message, Catch::Contains("not valid JSON"));
+  CHECK_FALSE(std::filesystem::exists(dir.path("report.html")));
+}
+
 TEST_CASE("write_run_report: garbled inputs are statuses naming the file and what was expected",
           "[report][errors]") {
   sdre::test::TempDir dir;

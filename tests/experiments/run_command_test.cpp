@@ -25,6 +25,14 @@ std::string short_experiment(const sdre::test::TempDir& dir, const std::string& 
                        "  - {name: SDRE, kind: sdre, backend: newton-kleinman, Q: 0.001, R: 10}\n"
                        "  - {name: LQR, kind: lqr, backend: schur, Q: 0.001, R: 10}\n");
 }
+// `sdre run EXPERIMENT --out DIR/o` for an experiment it must refuse: exit 2 and no o/ created
+// (nothing is left behind for a bad input); returns what it printed.
+std::string refused_run(const sdre::test::TempDir& dir, const std::string& experiment) {
+  const auto result = sdre::test::run_sdre("run " + experiment + " --out " + dir.path("o"));
+  CHECK(result.exit_code == 2);
+  CHECK(!std::filesystem::exists(dir.path("o")));
+  return result.output;
+}
 }  // namespace
 
 TEST_CASE("sdre run writes trajectories and summary.json", "[cli][run]") {
@@ -63,6 +71,39 @@ TEST_CASE("sdre run writes trajectories and summary.json", "[cli][run]") {
   CHECK_THAT(again.output, Catch::Contains("pass --force"));
   CHECK(sdre::test::run_sdre("run " + experiment + " --out " + out + " --no-report --quiet --force")
             .exit_code == 0);
+}
+
+TEST_CASE("sdre run --force: an earlier run's controllers and report do not stay", "[cli][run]") {
+  const sdre::test::TempDir dir;
+  const std::string out = dir.path("out");
+  REQUIRE(sdre::test::run_sdre("run " + short_experiment(dir, "0.01") + " --out " + out +
+                               " --no-report --quiet")
+              .exit_code == 0);
+  REQUIRE(std::filesystem::exists(out + "/LQR/trajectory.csv"));
+  dir.write("out/report.html", "<p>the report of the run with LQR</p>\n");
+  dir.write("out/figures/joint_error_q1.png", "an earlier figure");
+  dir.write("out/notes.txt", "the researcher's own file\n");
+  dir.write("out/mine/data.csv", "a folder that is no controller's\n");
+  const std::string sdre_only = dir.write(
+      "sdre-only.yaml", "arm: " + sdre::test::source_path("data/arms/nakayama2015-printed.yaml") +
+                            "\nscenario: {q_initial_deg: [-45, 0], duration: 0.01}\n"
+                            "plant: {model: nonlinear}\ncontrollers:\n"
+                            "  - {name: SDRE, kind: sdre, backend: newton-kleinman, Q: 0.001, "
+                            "R: 10}\n");
+  const auto again =
+      sdre::test::run_sdre("run " + sdre_only + " --out " + out + " --no-report --quiet --force");
+  INFO(again.output);
+  REQUIRE(again.exit_code == 0);
+  // What summary.json lists is what the folder holds: SDRE, and not the earlier LQR or its report.
+  const auto summary = nlohmann::json::parse(read(out + "/summary.json"));
+  REQUIRE(summary["controllers"].size() == 1);
+  CHECK(std::filesystem::exists(out + "/SDRE/trajectory.csv"));
+  CHECK_FALSE(std::filesystem::exists(out + "/LQR"));
+  CHECK_FALSE(std::filesystem::exists(out + "/report.html"));
+  CHECK_FALSE(std::filesystem::exists(out + "/figures"));
+  // Files and folders no sdre run wrote stay.
+  CHECK(read(out + "/notes.txt") == "the researcher's own file\n");
+  CHECK(std::filesystem::exists(out + "/mine/data.csv"));
 }
 
 TEST_CASE("sdre run: the same inputs give the same results, timings aside", "[cli][run]") {
@@ -109,10 +150,26 @@ TEST_CASE("sdre run: bad experiments exit 2 with the key and line", "[cli][run][
       dir.write("bad.yaml",
                 "arm: nowhere.yaml\nscenario: {q_initial_deg: [0, 0], duration: 1}\n"
                 "controllers: [{name: A, kind: sdre, Q: 1, R: 1}]\n");
-  const auto result = sdre::test::run_sdre("run " + bad + " --out " + dir.path("o"));
-  CHECK(result.exit_code == 2);
-  CHECK_THAT(result.output, Catch::Contains("bad.yaml:1:") && Catch::Contains("no such file"));
-  CHECK(!std::filesystem::exists(dir.path("o")));  // nothing created for a bad input
+  CHECK_THAT(refused_run(dir, bad),
+             Catch::Contains("bad.yaml:1:") && Catch::Contains("no such file"));
+}
+
+TEST_CASE(
+    "sdre run: an operating point that cannot be formed names the arm file and leaves no --out",
+    "[cli][run][errors]") {
+  const sdre::test::TempDir dir;
+  std::string arm = read(sdre::test::source_path("data/arms/nakayama2015-printed.yaml"));
+  const std::string key = "  stiffness: 1.532e4";
+  REQUIRE(arm.find(key) != std::string::npos);
+  arm.replace(arm.find(key), key.size(), "  bias_tension: 40\n" + key);  // both: which one?
+  const std::string arm_path = dir.write("arm.yaml", arm);
+  const std::string experiment =
+      dir.write("e.yaml",
+                "arm: arm.yaml\nscenario: {q_initial_deg: [-45, 0], duration: 0.01}\n"
+                "controllers: [{name: SDRE, kind: sdre, Q: 0.001, R: 10}]\n");
+  CHECK_THAT(refused_run(dir, experiment),
+             Catch::Contains(arm_path + ": operating point") &&
+                 Catch::Contains("exactly one of 'bias_tension' and 'stiffness'"));
 }
 
 TEST_CASE("sdre run: an output directory that cannot be created exits 2 naming it",

@@ -26,6 +26,7 @@ class TempDir {
   TempDir& operator=(const TempDir&) = delete;
   std::string write(const std::string& name, const std::string& text) const {
     const auto file = path_ / name;
+    std::filesystem::create_directories(file.parent_path());  // "sub/name" makes sub
     std::ofstream(file) << text;
     return file.string();
   }
