@@ -446,11 +446,14 @@ bool RiccatiSolver::validate(const RiccatiProblem& p, const Eigen::MatrixXd* war
       fail(result, RiccatiStatus::kQNotSymmetricPsd, "Q is not symmetric");
       return false;
     }
-    q_ldlt_.compute(p.Q);
-    if (norm_q > 0.0 && q_ldlt_.vectorD().minCoeff() < -s.psd_tolerance * norm_q) {
+    // Eigenvalues, not LDL^T's pivots: the pivoted LDL^T stops at a zero pivot and leaves the
+    // rest of D zero, so [[0, 1], [1, 0]] (eigenvalues +-1) passed as PSD (review).
+    q_eigen_.compute(p.Q, Eigen::EigenvaluesOnly);
+    const double lambda_min =
+        q_eigen_.info() == Eigen::Success ? q_eigen_.eigenvalues().minCoeff() : -norm_q;
+    if (norm_q > 0.0 && lambda_min < -s.psd_tolerance * norm_q) {
       std::ostringstream msg;
-      msg << "Q has a negative pivot " << q_ldlt_.vectorD().minCoeff() << " (||Q||_1 = " << norm_q
-          << ")";
+      msg << "Q has a negative eigenvalue " << lambda_min << " (||Q||_1 = " << norm_q << ")";
       fail(result, RiccatiStatus::kQNotSymmetricPsd, msg.str());
       return false;
     }
@@ -625,6 +628,24 @@ void RiccatiSolver::finish(const PreparedCare& care, RiccatiResult& result,
     result.detail = msg.str();
     return;
   }
+  // Neither the loop's settings (no eigenvalues) nor the Hamiltonian's stable eigenvalues (stable
+  // by construction, whatever X came out of them: review) show that A - G X is Hurwitz.
+  if (!settings_.compute_closed_loop_eigenvalues || known_eigenvalues_real != nullptr) {
+    if (!lyapunov_certifies_closed_loop(care, result.X)) {
+      ac_ = p.A;
+      ac_.noalias() -= g_.lazyProduct(result.X);
+      if (!closed_loop_schur_.compute(ac_, false)) {
+        result.status = RiccatiStatus::kNoConvergence;
+        result.detail = "the eigenvalues of the closed loop could not be computed";
+        return;
+      }
+      const double abscissa = closed_loop_schur_.spectral_abscissa();
+      if (!(abscissa < 0.0)) {
+        not_stabilising(result, abscissa);
+        return;
+      }
+    }
+  }
   if (!settings_.compute_closed_loop_eigenvalues) {
     result.closed_loop_eigenvalues.resize(0);
     return;
@@ -655,12 +676,48 @@ void RiccatiSolver::finish(const PreparedCare& care, RiccatiResult& result,
     }
     abscissa = closed_loop_schur_.spectral_abscissa();
   }
-  if (!(abscissa < 0.0)) {
-    std::ostringstream msg;
-    msg << "the computed X is not stabilising (spectral abscissa of A - G X " << abscissa << ")";
-    result.status = RiccatiStatus::kNoConvergence;
-    result.detail = msg.str();
-  }
+  if (!(abscissa < 0.0)) not_stabilising(result, abscissa);
+}
+
+void RiccatiSolver::not_stabilising(RiccatiResult& result, double abscissa) const {
+  std::ostringstream msg;
+  msg << "the computed X is not stabilising (spectral abscissa of A - G X " << abscissa << ")";
+  result.status = RiccatiStatus::kNoConvergence;
+  result.detail = msg.str();
+}
+
+bool RiccatiSolver::lyapunov_certifies_closed_loop(const PreparedCare& care,
+                                                   const Eigen::MatrixXd& x) {
+  // V(z) = z^T X z with X > 0 and Ac^T X + X Ac < 0 proves Ac = A - G X Hurwitz (Lyapunov). The
+  // stabilising solution with Q > 0 passes: X > 0 and, by the CARE, Ac^T X + X Ac = -(Q + X G X)
+  // up to the residual. Forming Ac and X Ac errs by at most about (n + 2) eps ||X|| (||A|| +
+  // ||G|| ||X|| + ||Ac||) in norm, Cholesky's backward error is of that order: the margin of
+  // 8 times that keeps a pass a proof. A fail (Q singular, or not stabilising) is inconclusive.
+  const RiccatiProblem& p = *care.problem;
+  const Eigen::Index n = x.rows();
+  constexpr double kEps = std::numeric_limits<double>::epsilon();
+  bool holds = false;
+  detail::with_static_size<2, 3, 4>(static_cast<int>(n), [&](auto size) {
+    constexpr int kN = decltype(size)::value;
+    using Square = std::conditional_t<kN == 0, Eigen::MatrixXd, Eigen::Matrix<double, kN, kN>>;
+    const Eigen::Map<const Square, 0, Eigen::OuterStride<>> a(
+        p.A.data(), n, n, Eigen::OuterStride<>(p.A.outerStride()));
+    const Eigen::Map<const Square> g(g_.data(), n, n), xx(x.data(), n, n);
+    const auto norm_1 = [](const auto& m) { return m.cwiseAbs().colwise().sum().maxCoeff(); };
+    Square ac = a;
+    ac.noalias() -= g.lazyProduct(xx);
+    Eigen::LLT<Square> llt(xx);
+    if (llt.info() != Eigen::Success) return;
+    const double norm_x = norm_1(xx);
+    const double margin =
+        8.0 * double(n + 2) * kEps * norm_x * (care.norm_a + care.norm_g * norm_x + norm_1(ac));
+    const Square x_ac = xx.lazyProduct(ac);
+    Square minus_sum = -(x_ac + x_ac.transpose());
+    minus_sum.diagonal().array() -= margin;
+    llt.compute(minus_sum);
+    holds = llt.info() == Eigen::Success;
+  });
+  return holds;
 }
 
 // Pairs for RealSchur: a complex pair as it is, real eigenvalues two by two in their order (an

@@ -14,6 +14,7 @@
 // solve(problem, warm_start, result) allocates nothing.
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
+#include <Eigen/Eigenvalues>
 #include <limits>
 #include <memory>
 #include <string>
@@ -229,6 +230,11 @@ class RiccatiSolver {
   bool lyapunov_inequality_holds();
   // residual_ <- Ac^T P + P Ac for ac_ and p_ (work_ holds P Ac).
   void form_lyapunov_sum();
+  // X > 0 and Ac^T X + X Ac < 0 for Ac = A - G X, by Cholesky with a margin for rounding: true
+  // proves A - G X Hurwitz (false: inconclusive). Allocates nothing for n <= 4.
+  bool lyapunov_certifies_closed_loop(const PreparedCare& care, const Eigen::MatrixXd& x);
+  // result <- kNoConvergence, "the computed X is not stabilising (spectral abscissa ...)".
+  void not_stabilising(RiccatiResult& result, double abscissa) const;
   // closed_loop_hints_ <- the eigenvalues in closed_loop_schur_.
   void remember_closed_loop_eigenvalues();
 
@@ -244,7 +250,7 @@ class RiccatiSolver {
   double last_chord_rate_ = std::numeric_limits<double>::infinity();
   Eigen::LLT<Eigen::MatrixXd> inequality_llt_;
   Eigen::LLT<Eigen::MatrixXd> r_llt_;
-  Eigen::LDLT<Eigen::MatrixXd> q_ldlt_;
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> q_eigen_;  // Q's eigenvalues: is it PSD?
   // Cache of the last validated inputs (settings.cache_validation).
   Eigen::MatrixXd q_seen_, r_seen_, a_seen_;
   bool qr_seen_ = false, a_seen_valid_ = false, a_hurwitz_ = false;

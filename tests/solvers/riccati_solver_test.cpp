@@ -19,6 +19,7 @@
 #include "core/controller.hpp"
 #include "tests/support/allocation_counter.hpp"
 #include "tests/support/paper_sdre.hpp"
+#include "tests/support/test_arms.hpp"
 
 namespace {
 
@@ -291,6 +292,48 @@ TEST_CASE("each status is reported for a problem that provokes it, with NaN X") 
   CHECK(sdre::to_string(RiccatiStatus::kNotStabilisable) == "(A, B) is not stabilisable");
 }
 
+TEST_CASE("an X whose closed loop is not Hurwitz is never reported as solved (review)") {
+  // A badly scaled random problem (n = 8, m = 1, entries of A up to 2.6e6): U11 of the Schur
+  // backend is singular to within 2.4e-16 and its X leaves A - G X unstable (abscissa +2.59),
+  // while the residual is 5e-27 and the Hamiltonian's stable eigenvalues, which were taken for
+  // the closed loop's, are stable by construction.
+  std::ifstream in(
+      sdre::test::source_path("tests/solvers/data/schur-unstable-closed-loop-n8.json"));
+  const nlohmann::json j = nlohmann::json::parse(in);
+  const auto matrix = [&](const char* key) {
+    const auto& rows = j.at(key);
+    MatrixXd m(rows.size(), rows.at(0).size());
+    for (Eigen::Index i = 0; i < m.rows(); ++i)
+      for (Eigen::Index k = 0; k < m.cols(); ++k) m(i, k) = rows.at(i).at(k).get<double>();
+    return m;
+  };
+  const MatrixXd A = matrix("A"), B = matrix("B"), Q = matrix("Q"), R = matrix("R");
+  for (const std::string& name : direct_backends()) {
+    for (const auto& settings : {sdre::RiccatiSettings{}, sdre::sdre_loop_riccati_settings()}) {
+      INFO(name << ", closed-loop eigenvalues computed: "
+                << settings.compute_closed_loop_eigenvalues);
+      const sdre::RiccatiResult r = sdre::make_riccati_solver(name, settings)->solve({A, B, Q, R});
+      INFO(r.detail);
+      if (r.ok()) {
+        CHECK((A - B * r.K).eigenvalues().real().maxCoeff() < 0.0);
+      } else {
+        CHECK(r.X.array().isNaN().all());
+      }
+    }
+  }
+  // The symmetric indefinite Q with a zero diagonal that LDL^T's pivots took for PSD.
+  MatrixXd a(2, 2), q(2, 2);
+  a << 1, 0, 0, 2;
+  q << 0, 1, 1, 0;
+  const MatrixXd I2 = MatrixXd::Identity(2, 2);
+  for (const std::string& name : direct_backends()) {
+    INFO(name);
+    const sdre::RiccatiResult r = sdre::make_riccati_solver(name)->solve({a, I2, q, I2});
+    CHECK(r.status == RiccatiStatus::kQNotSymmetricPsd);
+    CHECK_THAT(r.detail, Catch::Contains("negative eigenvalue -1"));
+  }
+}
+
 TEST_CASE("a non-stabilising warm start falls back to a cold start") {
   MatrixXd A(2, 2), B(2, 1), R(1, 1);
   A << 1, 1, 0, 2;  // unstable: X0 = 0 is not stabilising
@@ -333,6 +376,35 @@ TEST_CASE("Newton-Kleinman reusing an earlier sample's Lyapunov operator, also a
     CHECK(rr.residual <= 1e-13);
     previous_r = rr.X;
     previous_f = rf.X;
+  }
+}
+
+TEST_CASE("chord steps on a reused operator that falter restart from the warm start (review)") {
+  // Two warm solves in a row with the SDRE loop's settings. The second warm start is
+  // stabilising (abscissa -1.75), and the first solve leaves its operator for reuse; the chord
+  // steps on it falter, and Newton's steps from where they stopped converged to another CARE
+  // solution, X indefinite and A - G X unstable (abscissa +2.56), reported as solved.
+  MatrixXd B(2, 2), A1(2, 2), W1(2, 2), A2(2, 2), W2(2, 2);
+  B << -0.23864729289795067, 0.7493828131151798, -0.12188761539134203, 1.1214648312258733;
+  A1 << 0.1158445401068987, 0.0517962438463371, -2.3853492922502446, -0.9839487233444649;
+  W1 << 4.050423050761276, -0.7557574912911467, -0.7557574912911467, 0.45783518352411134;
+  A2 << -2.52698861157083, 0.19311531155097358, -2.1317096774555044, -1.3575327251928027;
+  W2 << 4.054934027999837, -0.7580587754720427, -0.7580587754720427, 0.4588607422462566;
+  const MatrixXd Q = MatrixXd::Identity(2, 2), R = MatrixXd::Identity(2, 2);
+  REQUIRE((A2 - B * B.transpose() * W2).eigenvalues().real().maxCoeff() < 0.0);
+  for (const auto& settings : {sdre::RiccatiSettings{}, sdre::sdre_loop_riccati_settings()}) {
+    INFO("closed-loop eigenvalues computed: " << settings.compute_closed_loop_eigenvalues);
+    auto newton = sdre::make_riccati_solver("newton-kleinman", settings);
+    sdre::RiccatiResult r;
+    newton->solve({A1, B, Q, R}, &W1, r);
+    REQUIRE(r.ok());
+    newton->solve({A2, B, Q, R}, &W2, r);
+    INFO(r.detail);
+    REQUIRE(r.ok());
+    const sdre::RiccatiResult reference = sdre::make_riccati_solver("schur")->solve({A2, B, Q, R});
+    REQUIRE(reference.ok());
+    CHECK((r.X - reference.X).norm() <= 1e-12 * reference.X.norm());
+    CHECK((A2 - B * r.K).eigenvalues().real().maxCoeff() < 0.0);
   }
 }
 
