@@ -25,11 +25,13 @@ struct RunMetrics {
 RunMetrics compute_run_metrics(const Trajectory& trajectory, double settling_band);
 
 struct SolverStatistics {
-  double median_us = 0.0;  // of the per-sample solve times (samples that solved)
+  // Of the per-sample solve times, failed solves (fallbacks) included: a sample's cost in the
+  // loop is its solve's, whether or not it found an X.
+  double median_us = 0.0;
   double p99_us = 0.0;
   double max_residual = 0.0;  // largest normalised CARE residual of an X that was used
   long fallbacks = 0;
-  long solves = 0;
+  long solves = 0;  // samples with a timed solve, failed ones too
 };
 
 SolverStatistics compute_solver_statistics(const Trajectory& trajectory);

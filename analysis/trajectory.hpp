@@ -21,7 +21,7 @@ struct TrajectoryScalars {
   double residual = 0.0;  // normalised CARE residual of the X used
   int iterations = 0;
   bool fallback = false;  // the gain came from the failure policy, not from this sample's solve
-  int slack_tendons = 0;  // tendons with l ≤ 0 (or clipped to zero tension)
+  int slack_tendons = 0;  // tendons with no tension (l ≤ 0, or a curve at zero there)
   int out_of_range_tendons = 0;
   // With the certificate on (NaN where it cannot be formed, e.g. at a fallback gain):
   double vdot = 0.0;  // V̇ = xᵀẊx + 2xᵀXẋ with ẋ from the plant: what really happens

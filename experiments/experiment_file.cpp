@@ -245,6 +245,17 @@ ExperimentConfig parse_experiment_file(const std::string& text, const std::strin
                                 ": missing required key 'q_initial_deg' (or 'q_initial')");
   }
   s.q_initial = *q_initial;
+  // The settling band is a fraction of the largest initial joint error (run_metrics): from the
+  // target itself it is empty, and no run would settle, however still it stays (review).
+  if ((s.q_initial - s.q_target).cwiseAbs().maxCoeff() == 0.0) {
+    scenario.required(scenario.has("q_initial") ? "q_initial" : "q_initial_deg")
+        .fail("an initial state off the target (q_target" +
+              std::string(scenario.has("q_target") || scenario.has("q_target_deg")
+                              ? ""
+                              : ", the arm file's operating point") +
+              "): the settling band, a fraction of the largest initial joint error, would be "
+              "empty");
+  }
   s.qdot_initial = Eigen::VectorXd::Zero(n);
   if (scenario.has("qdot_initial") && scenario.has("qdot_initial_deg_s")) {
     throw std::invalid_argument(scenario.where() +

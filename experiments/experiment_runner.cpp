@@ -166,8 +166,11 @@ ControllerRun run_controller(const ExperimentConfig& config, const ExperimentSet
     arm.tendon_state(q, theta, tendons);
     sample.elongation = tendons.elongation;
     sample.tension = tendons.tension;
-    for (TendonRegime regime : tendons.regime) {
-      sample.slack_tendons += regime == TendonRegime::kSlack || regime == TendonRegime::kClipped;
+    for (std::size_t i = 0; i < tendons.regime.size(); ++i) {
+      // Slack: no tension, whichever part of the curve gives it (l <= 0, the polynomial's dip
+      // near 0, or the end-slope line below a fit from fit_min > 0, which is also out of range).
+      sample.slack_tendons += tendons.tension(static_cast<Eigen::Index>(i)) == 0.0;
+      const TendonRegime regime = tendons.regime[i];
       sample.out_of_range_tendons +=
           regime == TendonRegime::kBelowRange || regime == TendonRegime::kAboveRange;
     }

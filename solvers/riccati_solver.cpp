@@ -294,7 +294,10 @@ std::string to_string(RiccatiStatus status) {
     case RiccatiStatus::kNotStabilisable:
       return "(A, B) is not stabilisable";
     case RiccatiStatus::kHamiltonianImaginaryAxis:
-      return "Hamiltonian eigenvalues on or too near the imaginary axis (no stabilising solution)";
+      // "Too near" is relative to ||H||: a slow mode beside fast ones (a stiff A, or a small R)
+      // can be refused while it has a solution (solvers/README.md, "Left to do").
+      return "Hamiltonian eigenvalues on or too near the imaginary axis, relative to ||H|| (no "
+             "stabilising solution, or a closed-loop mode too slow beside the fast ones to tell)";
     case RiccatiStatus::kSingularSolve:
       return "the solve for X is singular to working precision (no stabilising solution)";
     case RiccatiStatus::kNoConvergence:

@@ -156,6 +156,12 @@ TEST_CASE("experiment file: what the run would misread or trip over later is an 
   CHECK_THAT(load_error("duration: 1.0, sample_time: 0.001", "duration: 0.0005"),
              Catch::Contains("scenario.duration") && Catch::Contains("the default") &&
                  !Catch::Contains("missing required key"));
+  // A start on the target: the settling band (2 % of no error) is empty, and a run that stayed
+  // within 4e-16 rad of the target reported that it never settles.
+  CHECK_THAT(load_error("q_initial_deg: [-45, 0]", "q_initial_deg: [-45, 90]"),
+             Catch::Contains("scenario.q_initial_deg") && Catch::Contains("off the target") &&
+                 Catch::Contains("settling band"));
+  CHECK_NOTHROW(load_changed("q_initial_deg: [-45, 0]", "q_initial_deg: [-45, 89.999]"));
 }
 
 TEST_CASE("experiment file: the certificate section", "[experiment-file][certificate]") {

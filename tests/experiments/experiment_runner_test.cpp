@@ -107,6 +107,36 @@ TEST_CASE("runner: records tendons, metrics and solver statistics", "[runner]") 
   CHECK(run.solver.fallbacks == 0);
 }
 
+TEST_CASE("runner: a slack tendon is one without tension, whichever part of the curve",
+          "[runner]") {
+  // With a fit from 2 mm, the end-slope line below it reaches zero at 0.86 mm: such a tendon
+  // (l > 0, out of the fit) carries nothing, and was not counted slack (review: 7 of 11 samples
+  // with a tendon at zero tension were).
+  const sdre::test::TempDir dir;
+  std::string arm =
+      sdre::test::read_file(sdre::test::source_path("data/arms/nakayama2015-printed.yaml"));
+  const std::string range = "fitted_range: [0, 0.012]";
+  REQUIRE(arm.find(range) != std::string::npos);
+  arm.replace(arm.find(range), range.size(), "fitted_range: [0.002, 0.012]");
+  dir.write("arm.yaml", arm);
+  std::string text = experiment_text("nonlinear", "0.1");
+  text.replace(text.find("arm: ") + 5, text.find('\n') - 5, dir.path("arm.yaml"));
+  const auto config = sdre::load_experiment_file(dir.write("e.yaml", text));
+  const auto setup = sdre::make_experiment_setup(config);
+  const auto run = sdre::run_controller(config, setup, config.controllers[1]);
+  REQUIRE(run.status == sdre::RunStatus::kComplete);
+  long with_zero_tension = 0, slack_above_zero_length = 0;
+  for (const auto& sample : run.trajectory.samples) {
+    const int zero = static_cast<int>((sample.tension.array() == 0.0).count());
+    CHECK(sample.slack_tendons == zero);
+    with_zero_tension += zero > 0;
+    slack_above_zero_length +=
+        ((sample.tension.array() == 0.0) && (sample.elongation.array() > 0.0)).any();
+  }
+  CHECK(run.metrics.slack_samples == with_zero_tension);
+  CHECK(slack_above_zero_length > 0);  // the case the regimes missed occurs in this run
+}
+
 TEST_CASE("runner: a stop request ends the run as interrupted, keeping what was computed",
           "[runner]") {
   const sdre::test::TempDir dir;
