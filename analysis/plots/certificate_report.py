@@ -420,7 +420,7 @@ def draw_lambda_trajectory(figs, names, indices, trajs):
         lam = tr["lambda_max"]
         ok = np.isfinite(lam)
         if ok.any():
-            share.append(f"{name} {100.0 * np.mean(lam[ok] >= 0):.0f} %")
+            share.append(f"{name} {pct(float(np.mean(lam[ok] >= 0)))}")  # as the table: 0.3 %, not 0 %
     figs.save(fig, "lambda_trajectory", "λ_max(ΔX) along the trajectories",
               "Largest eigenvalue of ΔX(x) at every sample of each run, split at 0.1 s like "
               "figs. 6–9; above the zero line ΔX < 0 (eq. 5) fails at the state the run is in "
@@ -442,7 +442,7 @@ def _map_norm(z):
 
 def draw_region_map(figs, region, names, indices, trajs, field, stem, title, symbol, quantity,
                     worst_key, worst_value, extra_caption, plot_title=None,
-                    caption_quantity=None):
+                    caption_quantity=None, controller=None):
     import numpy as np
     import matplotlib.patheffects as pe
     from matplotlib.lines import Line2D
@@ -461,6 +461,10 @@ def draw_region_map(figs, region, names, indices, trajs, field, stem, title, sym
     bar = fig.colorbar(mesh, ax=ax, pad=0.02, fraction=0.05)
     bar.set_label(quantity)
     bar.ax.axhline(0.0, color="black", linewidth=1.0)
+    # Each sign has its own scale: the automatic ticks may all fall on the longer side, so both
+    # extremes are ticked too (the worst value can be read off the bar).
+    ticks = [t for t in bar.get_ticks() if norm.vmin <= t <= norm.vmax]
+    bar.set_ticks(sorted(set(ticks) | {float(norm.vmin), 0.0, float(norm.vmax)}))
     legend = []
     finite = z[np.isfinite(z)]
     has_pos = finite.size and finite.max() > 0
@@ -518,12 +522,18 @@ def draw_region_map(figs, region, names, indices, trajs, field, stem, title, sym
                 "even where ΔX does not")
     out = (f"; the paths of {', '.join(left_box)} leave the box, and are drawn only inside it"
            if left_box else "")
+    whose = ""
+    if controller:
+        others = [n for n in names if n != controller]
+        whose = (f" The map is that of {controller}'s X(x)"
+                 + (f"; the path of {', '.join(others)} shows where its state went, not its own "
+                    f"ΔX." if others else "."))
     figs.save(fig, stem, title,
               f"{caption_quantity or quantity} over the {region['grid'][0]} × {region['grid'][1]} grid of the box, "
               f"on a diverging scale centred at 0 (each sign scaled to its own extreme), hatched "
               f"where positive, with the zero contour, the worst state found (star), the initial "
               f"state (circle) and each run's path{out}. Each cell is one grid point; the zero "
-              f"contour is interpolated between them. {extra_caption} This is {kind}.")
+              f"contour is interpolated between them. {extra_caption} This is {kind}.{whose}")
 
 
 def draw_region_curves(figs, region):
@@ -749,7 +759,7 @@ def trajectory_table(names, trajs, region):
             for s, (lo, hi) in zip(tr["named"], region["bounds"]):
                 within &= (s >= lo) & (s <= hi)
             inside = "inside" if np.all(within[ok]) else \
-                f"leaves it ({100.0 * np.mean(~within[ok]):.0f} % of samples outside)"
+                f"leaves it ({pct(float(np.mean(~within[ok])))} of samples outside)"
         cls = lambda bad: ' class="warn"' if bad else ""  # noqa: E731
         f_lam = frac(lam, strict=False)
         f_xdx, f_vd = frac(tr["xDx"]), frac(tr["Vdot"])
@@ -945,7 +955,8 @@ def make_report(cert_dir):
                 region["worst_lambda_max"],
                 "Where it is negative ΔX < 0 (eq. 5) holds; the hatched part is where the "
                 "theorem does not apply.", plot_title=r"$\lambda_{max}(\Delta X)$ over the box",
-                caption_quantity="The largest eigenvalue λ_max(ΔX(x))")
+                caption_quantity="The largest eigenvalue λ_max(ΔX(x))",
+                controller=cert.get("controller"))
             draw_region_map(
                 figs, region, names, indices, trajs, "normalised_decrease",
                 "region_decrease", "Relative decay rate of V over the box",
@@ -954,7 +965,8 @@ def make_report(cert_dir):
                 region.get("worst_decrease"),
                 "Negative where the model's V decreases (at that relative rate, 1/s); it can be "
                 "negative where ΔX < 0 fails, because xᵀΔXx < 0 needs ΔX < 0 only along x.",
-                caption_quantity="The relative decay rate xᵀΔXx / xᵀXx of V (1/s)")
+                caption_quantity="The relative decay rate xᵀΔXx / xᵀXx of V (1/s)",
+                controller=cert.get("controller"))
         elif k == 1:
             draw_region_curves(figs, region)
         else:

@@ -137,6 +137,10 @@ def draw_lyapunov(figs, controllers, trajs, indices=None):
             ax.set_yscale("log")
             scale = (f"logarithmic axis, because V spans {decades:.1f} decades in this window and "
                      f"a linear axis would flatten its tail to zero")
+        elif stem == "late":
+            scale = ("linear axis, because V " + ("spans under two decades in this window"
+                                                  if decades is not None else
+                                                  "has zeros or no positive values here"))
         else:
             scale = "linear axis"
         ax.set_xlim(lo, hi)

@@ -191,7 +191,9 @@ def _tendon_line(j):
 def _settling_label(controller):
     ts = (controller.get("metrics") or {}).get("settling_time_s")
     if isinstance(ts, (int, float)) and not isinstance(ts, bool) and ts >= 0:
-        return f"{controller['name']}: settles at {ts:.3g} s"
+        # Milliseconds for all (0.290 beside 0.291, not 0.29), the digits below them if shorter.
+        return f"{controller['name']}: all joints settle at {ts:.3f} s" if ts >= 0.01 else \
+            f"{controller['name']}: all joints settle at {ts:.3g} s"
     return f"{controller['name']}: not settled"
 
 

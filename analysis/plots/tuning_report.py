@@ -111,17 +111,21 @@ def main(argv):
     ax.step(n, t_curve, where="post", label="best feasible settling time [s]")
     ax.step(n, j_curve, where="post", linestyle="--", label="best feasible objective J [s]")
     right = ax.twinx()
-    right.step(n, [max(v, 1e-6) for v in v_curve], where="post", color="tab:red", alpha=0.6,
-               label="least violation max g so far (right)")
+    # A log axis has no place for g <= 0: the curve stops where a feasible point was found.
+    right.step(n, [v if v > 0 else float("nan") for v in v_curve], where="post", color="tab:red",
+               alpha=0.6, label="least violation max g so far, until feasible (right)")
     right.set_yscale("log")
     right.set_ylabel("max normalised constraint g (≤ 0 feasible)")
     last = None
+    labelled = 0
     for i, h in enumerate(history):
         if h.get("stage") != last:
             last = h.get("stage")
             ax.axvline(i, color="0.8", linewidth=0.8)
-            ax.text(i + 1, 0.02, last, transform=ax.get_xaxis_transform(), fontsize=7,
-                    color="0.4")
+            # Alternate heights: the baseline and the first stage start one evaluation apart.
+            ax.text(i + 1, 0.02 + 0.06 * (labelled % 2), last, transform=ax.get_xaxis_transform(),
+                    fontsize=7, color="0.4")
+            labelled += 1
     ax.set_xlabel("evaluation (history order)")
     ax.set_ylabel("s")
     ax.set_title("Convergence")
@@ -192,6 +196,8 @@ def main(argv):
     plt.close(fig)
 
     def fmt(v):
+        if isinstance(v, bool):  # before the number test: a bool is an int in Python
+            return "yes" if v else "no"
         return "—" if v is None else (f"{v:.6g}" if isinstance(v, (int, float)) else html.escape(str(v)))
 
     rows = []
@@ -216,7 +222,7 @@ speed-up of the tuned weights over the baseline in the verification run:
 {fmt(verification.get('speedup'))}; reproduces the study: {fmt(verification.get('reproduces_study'))}.</p>
 {note}
 <p>Tuned Q = {html.escape(json.dumps(best.get('Q')))}, R = {html.escape(json.dumps(best.get('R')))}</p>
-<table><tr><th>controller</th><th>settling time [s]</th><th>peak tension [N]</th><th>constraints (window from {fmt(tuning.get('study', {}).get('constraints', {}).get('from_time_s'))} s)</th></tr>
+<table><tr><th>controller</th><th>settling time [s]</th><th>peak tension, whole run from t = 0 [N]</th><th>constraints (window from {fmt(tuning.get('study', {}).get('constraints', {}).get('from_time_s'))} s)</th></tr>
 {''.join(rows)}</table>
 {body}
 </body></html>
