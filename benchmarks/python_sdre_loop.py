@@ -61,11 +61,11 @@ def nst_tension(model):
 
 def care_residual(A, G, Q, X):
     """solvers/riccati_solver.cpp's care_residual at every sample at once (G and X stacked,
-    samples first): ||A^T X + X A - X G X + Q||_1 over ||Q||_1 + 2 ||A||_1 ||X||_1 +
-    ||X||_1^2 ||G||_1, with induced 1-norms (the largest column sum)."""
+    samples first): ||A^T X + X A - X G X + Q||_1 over the terms' own ||Q||_1 + 2 ||X A||_1 +
+    ||X G X||_1, with induced 1-norms (the largest column sum)."""
     norm = lambda M: np.abs(M).sum(axis=-2).max(axis=-1)
-    nx = norm(X)
-    return norm(A.T @ X + X @ A - X @ G @ X + Q) / (norm(Q) + 2 * norm(A) * nx + nx * nx * norm(G))
+    xa, xgx = X @ A, X @ G @ X
+    return norm(xa.transpose(0, 2, 1) + xa - xgx + Q) / (norm(Q) + 2 * norm(xa) + norm(xgx))
 
 
 def write_outputs(folder, model, Q, Rinv, sample_time, band, states, inputs, riccati,

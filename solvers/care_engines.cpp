@@ -290,8 +290,11 @@ NewtonOutcome NewtonCare::iterate_sized(const PreparedCare& care, const RiccatiS
     out.converged = converged;
     if (out.iterations > 0 && settings.estimate_rcond) {
       // NaN after a Bartels-Stewart step (no single linear solve to estimate): not a failure.
+      // A converged X is judged by its residual and its closed loop (finish()), not by the
+      // operator's unscaled rcond: A = diag(1, 2), B = (1, 1e-9) has a Kronecker rcond of
+      // 3.8e-30 from scaling alone, with closed-loop poles -1.41 and -2 (review).
       out.rcond = last->rcond();
-      if (!std::isnan(out.rcond) && !(out.rcond >= last->settings().min_rcond))
+      if (!converged && !std::isnan(out.rcond) && !(out.rcond >= last->settings().min_rcond))
         out.status = RiccatiStatus::kNoConvergence;
     }
     return out;

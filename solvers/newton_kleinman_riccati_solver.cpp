@@ -3,6 +3,9 @@
 // factorisation while they contract fast. Started from the warm start when A - G X0 is Hurwitz
 // (checked by solve(), with a Lyapunov operator reused from an earlier sample when it still
 // drives fast chord steps), otherwise from the Schur solution.
+#include <cmath>
+#include <string>
+
 #include "solvers/care_engines.hpp"
 #include "solvers/riccati_backends.hpp"
 
@@ -35,7 +38,11 @@ class NewtonKleinmanRiccatiSolver final : public RiccatiSolver {
     if (out.iterations > 0) result.rcond = out.rcond;
     if (out.status != RiccatiStatus::kSuccess) {
       result.status = out.status;
-      result.detail = "a Lyapunov solve of the Newton step failed (singular closed loop)";
+      result.detail = !std::isnan(out.rcond) && !(out.rcond >= s.min_rcond)
+                          ? "the iteration stopped unconverged on a Lyapunov operator singular to "
+                            "working precision (rcond " +
+                                std::to_string(out.rcond) + ")"
+                          : "a Lyapunov solve of the Newton step failed (singular closed loop)";
       return;
     }
     if (!out.converged && out.iterations >= s.max_iterations) {

@@ -208,7 +208,7 @@ template <int kN>
 [[gnu::always_inline]] inline void care_residual_body(
     const double* a, Eigen::Index lda, const double* g, Eigen::Index ldg, const double* q,
     Eigen::Index ldq, const double* x, Eigen::Index ldx, double* residual, double* work_buffer,
-    int runtime_n, double& norm_residual, double& norm_x) {
+    int runtime_n, double& norm_residual, double& norm_x, double& norm_xa, double& norm_xgx) {
   const int n = kN > 0 ? kN : runtime_n;
   std::array<double, (kN > 0 ? kN * kN : 1)> local{};
   double* work = kN > 0 ? local.data() : work_buffer;
@@ -219,9 +219,15 @@ template <int kN>
       for (int i = 0; i < n; ++i) work[i + j * n] += x[i + k * ldx] * akj;
     }
   }
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i)
+  norm_xa = 0.0;
+  for (int j = 0; j < n; ++j) {
+    double column_xa = 0.0;
+    for (int i = 0; i < n; ++i) {
       residual[i + j * n] = work[i + j * n] + work[j + i * n] + q[i + j * ldq];
+      column_xa += std::abs(work[i + j * n]);
+    }
+    norm_xa = std::max(norm_xa, column_xa);
+  }
   for (int j = 0; j < n; ++j) {  // work = G X
     for (int i = 0; i < n; ++i) work[i + j * n] = 0.0;
     for (int k = 0; k < n; ++k) {
@@ -229,22 +235,28 @@ template <int kN>
       for (int i = 0; i < n; ++i) work[i + j * n] += g[i + k * ldg] * xkj;
     }
   }
-  norm_residual = norm_x = 0.0;
+  norm_residual = norm_x = norm_xgx = 0.0;
   for (int j = 0; j < n; ++j) {  // residual -= X (G X), each entry of X G X summed first
+    double column_xgx = 0.0;
     if constexpr (kN > 0) {
       std::array<double, kN> xgx{};
       for (int k = 0; k < n; ++k) {
         const double wkj = work[k + j * n];
         for (int i = 0; i < n; ++i) xgx[i] += x[i + k * ldx] * wkj;
       }
-      for (int i = 0; i < n; ++i) residual[i + j * n] -= xgx[i];
+      for (int i = 0; i < n; ++i) {
+        residual[i + j * n] -= xgx[i];
+        column_xgx += std::abs(xgx[i]);
+      }
     } else {  // the same sums, an entry at a time (no column buffer of run-time size)
       for (int i = 0; i < n; ++i) {
         double xgx = 0.0;
         for (int k = 0; k < n; ++k) xgx += x[i + k * ldx] * work[k + j * n];
         residual[i + j * n] -= xgx;
+        column_xgx += std::abs(xgx);
       }
     }
+    norm_xgx = std::max(norm_xgx, column_xgx);
     double column_r = 0.0, column_x = 0.0;
     for (int i = 0; i < n; ++i) {
       column_r += std::abs(residual[i + j * n]);
@@ -260,9 +272,9 @@ template <int kN>
 SDRE_SIMD_CLONES void care_residual_kernel4(const double* a, Eigen::Index lda, const double* g,
                                             Eigen::Index ldg, const double* q, Eigen::Index ldq,
                                             const double* x, Eigen::Index ldx, double* residual,
-                                            double* norm_residual, double* norm_x) {
-  care_residual_body<4>(a, lda, g, ldg, q, ldq, x, ldx, residual, nullptr, 4, *norm_residual,
-                        *norm_x);
+                                            double* norms) {
+  care_residual_body<4>(a, lda, g, ldg, q, ldq, x, ldx, residual, nullptr, 4, norms[0], norms[1],
+                        norms[2], norms[3]);
 }
 
 struct RegistryEntry {
@@ -322,19 +334,26 @@ double care_residual(const Eigen::Ref<const Eigen::MatrixXd>& a,
   const int n = static_cast<int>(a.rows());
   residual.resize(n, n);
   work.resize(n, n);
-  double numerator = 0.0, nx = 0.0;
+  // norms: ||R(X)||_1, ||X||_1, ||X A||_1, ||X G X||_1.
+  std::array<double, 4> norms{};
   if (n == 4) {
     care_residual_kernel4(a.data(), a.outerStride(), g.data(), g.outerStride(), q.data(),
-                          q.outerStride(), x.data(), x.outerStride(), residual.data(), &numerator,
-                          &nx);
+                          q.outerStride(), x.data(), x.outerStride(), residual.data(),
+                          norms.data());
   } else {
     detail::with_static_size<2, 6>(n, [&](auto size) {
       care_residual_body<size()>(a.data(), a.outerStride(), g.data(), g.outerStride(), q.data(),
                                  q.outerStride(), x.data(), x.outerStride(), residual.data(),
-                                 work.data(), n, numerator, nx);
+                                 work.data(), n, norms[0], norms[1], norms[2], norms[3]);
     });
   }
-  const double denominator = norm_q + 2.0 * norm_a * nx + nx * nx * norm_g;
+  const double numerator = norms[0];
+  // Relative to the terms' own sizes (Q, X A + A^T X, X G X), not to the bound of norms
+  // ||Q|| + 2 ||A|| ||X|| + ||G|| ||X||^2, which on a stiff problem is orders above them and
+  // hid a relative error of 1e-3 in X (review): on the paper's SDRE 4.5e5 to 3.2e6 times.
+  double denominator = norm_q + 2.0 * norms[2] + norms[3];
+  if (denominator == 0.0)
+    denominator = norm_q + 2.0 * norm_a * norms[1] + norms[1] * norms[1] * norm_g;
   if (denominator == 0.0) return numerator == 0.0 ? 0.0 : std::numeric_limits<double>::infinity();
   return numerator / denominator;
 }

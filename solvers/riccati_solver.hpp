@@ -50,10 +50,11 @@ struct RiccatiSettings {
   // level).
   double step_tolerance = 1e-15;
   // Newton-Kleinman from a warm start: the residual alone is not enough, because on a stiff
-  // problem (the paper's SDRE: ||A|| = 3e4, tiny Q) a residual of 1e-15 still allows a relative
-  // error of 1e-7 in X. A warm start therefore takes at least one step, and converges when the
-  // residual is below residual_tolerance and the last relative step is below this: Newton's
-  // quadratic convergence then leaves an error of about (step)^2 times a problem constant.
+  // problem (the paper's SDRE: ||A|| = 3e4, tiny Q) a residual of 1e-15 still allowed a relative
+  // error of 1e-7 in X (measured with the residual of norm bounds, before the seventeenth session).
+  // A warm start therefore takes at least one step, and converges when the residual is below
+  // residual_tolerance and the last relative step is below this: Newton's quadratic convergence
+  // then leaves an error of about (step)^2 times a problem constant.
   double step_acceptance = 1e-7;
   // Newton-Kleinman from a warm start: also converged when the residual is below
   // residual_tolerance and the estimated relative error after a chord step is at most this.
@@ -67,9 +68,12 @@ struct RiccatiSettings {
   double predicted_error_tolerance = 1e-13;
   // Newton-Kleinman: iteration limit (a warm start from the previous sample needs 1-3).
   int max_iterations = 50;
-  // Schur: refine by up to this many Newton steps when the residual exceeds refinement_threshold.
+  // Schur: refine by up to this many Newton steps when the residual exceeds refinement_threshold,
+  // the Newton-Kleinman backend's residual_tolerance: both deliver an X within 1e-13. (At 1e-14,
+  // 56 of 60 samples of the paper's sweep took a step, from a forward error of 2.5e-15 to
+  // 5.3e-16 at the median, and a cold solve cost 1.5 times as much.)
   int refinement_steps = 2;
-  double refinement_threshold = 1e-14;
+  double refinement_threshold = 1e-13;
   // Schur: scale Q and G to equal norms (SLICOT SB02MD's SCAL = 'G' in its sqrt form).
   bool norm_scaling = true;
   // Schur and ipopt-lmi: symplectic diagonal balancing of the Hamiltonian by powers of 2 (SciPy's
@@ -140,7 +144,9 @@ struct RiccatiResult {
   Eigen::MatrixXd X;                         // stabilising solution (NaN unless status == kSuccess)
   Eigen::MatrixXd K;                         // R^{-1} B^T X
   Eigen::VectorXcd closed_loop_eigenvalues;  // of A - B K (empty if not computed)
-  // ||R(X)||_1 / (||Q||_1 + 2 ||A||_1 ||X||_1 + ||X||_1^2 ||G||_1), R(X) the CARE residual.
+  // ||R(X)||_1 / (||Q||_1 + 2 ||X A||_1 + ||X G X||_1), R(X) the CARE residual, against the
+  // sizes of its own terms (not the bound 2 ||A|| ||X|| + ||G|| ||X||^2, which on a stiff problem
+  // is orders above them: solvers/README.md).
   double residual = 0.0;
   int iterations = 0;    // corrections applied: Newton and chord steps (Schur: refinement steps)
   double rcond = 0.0;    // of the final linear solve (Schur: U11; Newton: Kronecker system)
@@ -157,7 +163,8 @@ double care_residual(const Eigen::Ref<const Eigen::MatrixXd>& a,
                      const Eigen::Ref<const Eigen::MatrixXd>& q,
                      const Eigen::Ref<const Eigen::MatrixXd>& x, Eigen::MatrixXd& residual,
                      Eigen::MatrixXd& work);
-// The same with ||A||_1, ||G||_1 and ||Q||_1 already known (a backend's hot path).
+// The same with ||A||_1, ||G||_1 and ||Q||_1 already known (a backend's hot path; ||A|| and ||G||
+// serve only where the terms vanish: then the bound ||Q|| + 2 ||A|| ||X|| + ||G|| ||X||^2).
 double care_residual(const Eigen::Ref<const Eigen::MatrixXd>& a,
                      const Eigen::Ref<const Eigen::MatrixXd>& g,
                      const Eigen::Ref<const Eigen::MatrixXd>& q,

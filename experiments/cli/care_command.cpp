@@ -69,7 +69,10 @@ void add_care_command(CLI::App& app) {
   auto options = std::make_shared<CareOptions>();
   CLI::App* care = app.add_subcommand(
       "care", "Solve A^T X + X A - X B R^-1 B^T X + Q = 0 from a JSON file {A, B, Q, R}");
-  care->add_option("--backend", options->backend, "Riccati backend: schur | newton-kleinman")
+  std::string names;
+  for (const std::string& name : riccati_solver_names())
+    names += (names.empty() ? "" : " | ") + name;
+  care->add_option("--backend", options->backend, "Riccati backend: " + names)
       ->capture_default_str();
   care->add_option("problem", options->file, "JSON file with row-major A, B, Q, R")->required();
   care->add_flag("--json", options->json, "Print JSON instead of text");

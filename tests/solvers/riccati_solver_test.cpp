@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 #include <numeric>
 #include <random>
+#include <unsupported/Eigen/KroneckerProduct>
 #include <vector>
 
 #include "core/controller.hpp"
@@ -331,6 +332,42 @@ TEST_CASE("an X whose closed loop is not Hurwitz is never reported as solved (re
     const sdre::RiccatiResult r = sdre::make_riccati_solver(name)->solve({a, I2, q, I2});
     CHECK(r.status == RiccatiStatus::kQNotSymmetricPsd);
     CHECK_THAT(r.detail, Catch::Contains("negative eigenvalue -1"));
+  }
+}
+
+TEST_CASE("a barely controllable mode: the residual sees the error, and refinement removes it") {
+  // A = diag(1, 2), B = (1, 1e-9): X22 is about 4e18. The residual normalised by the bound of
+  // norms ||Q|| + 2 ||A|| ||X|| + ||G|| ||X||^2 (1.6e37 here, the terms themselves about 1e19)
+  // read 9.4e-23 for a Schur X with a relative error of 1.1e-3, so no refinement step was taken
+  // (review). The reference: Newton's iteration in long double from the result, the Lyapunov
+  // step solved through its Kronecker form.
+  MatrixXd A(2, 2), B(2, 1);
+  A << 1, 0, 0, 2;
+  B << 1, 1e-9;
+  const MatrixXd Q = MatrixXd::Identity(2, 2), R = MatrixXd::Identity(1, 1);
+  using Long = Eigen::Matrix<long double, Eigen::Dynamic, Eigen::Dynamic>;
+  const auto reference = [&](const MatrixXd& start) {
+    const Long a = A.cast<long double>(), g = (B * B.transpose()).cast<long double>();
+    const Long q = Q.cast<long double>(), identity = Long::Identity(2, 2);
+    Long x = start.cast<long double>();
+    for (int step = 0; step < 8; ++step) {
+      const Long ac = a - g * x;
+      const Long residual = a.transpose() * x + x * a - x * g * x + q;
+      const Long kron = Eigen::kroneckerProduct(identity, ac.transpose()).eval() +
+                        Eigen::kroneckerProduct(ac.transpose(), identity).eval();
+      const Eigen::Matrix<long double, Eigen::Dynamic, 1> n = kron.fullPivLu().solve(
+          -Eigen::Map<const Eigen::Matrix<long double, Eigen::Dynamic, 1>>(residual.data(), 4));
+      x += Eigen::Map<const Long>(n.data(), 2, 2);
+    }
+    return x.cast<double>().eval();
+  };
+  for (const std::string& name : direct_backends()) {
+    INFO(name);
+    const sdre::RiccatiResult r = sdre::make_riccati_solver(name)->solve({A, B, Q, R});
+    INFO(r.detail);
+    REQUIRE(r.ok());
+    const MatrixXd x = reference(r.X);
+    CHECK((r.X - x).norm() <= 1e-12 * x.norm());
   }
 }
 
