@@ -485,10 +485,20 @@ bool RiccatiSolver::validate(const RiccatiProblem& p, const Eigen::MatrixXd* war
       return false;
     }
     r_llt_.compute(p.R);
-    if (r_llt_.info() != Eigen::Success || !(r_llt_.rcond() >= s.r_min_rcond)) {
-      fail(result, RiccatiStatus::kRNotSymmetricPd,
-           r_llt_.info() != Eigen::Success ? "R has no Cholesky factor"
-                                           : "R is singular to working precision");
+    if (r_llt_.info() != Eigen::Success) {
+      fail(result, RiccatiStatus::kRNotSymmetricPd, "R has no Cholesky factor");
+      return false;
+    }
+    // Singular, or only badly scaled? The rcond of D^-1/2 R D^-1/2 (D = diag(R) > 0, as R has a
+    // Cholesky factor) decides: diag(1e15, 1) is as regular as I, and was refused (review).
+    const auto scaled_rcond = [&] {
+      const Eigen::VectorXd d = p.R.diagonal().cwiseSqrt().cwiseInverse();
+      const Eigen::MatrixXd scaled = d.asDiagonal() * p.R * d.asDiagonal();
+      const Eigen::LLT<Eigen::MatrixXd> llt(scaled);
+      return llt.info() == Eigen::Success ? llt.rcond() : 0.0;
+    };
+    if (!(r_llt_.rcond() >= s.r_min_rcond) && !(scaled_rcond() >= s.r_min_rcond)) {
+      fail(result, RiccatiStatus::kRNotSymmetricPd, "R is singular to working precision");
       return false;
     }
     norm_q_seen_ = norm_q;
@@ -511,6 +521,11 @@ bool RiccatiSolver::validate(const RiccatiProblem& p, const Eigen::MatrixXd* war
   g_.resize(n, n);
   detail::with_static_size<2, 3, 4, 6>(
       static_cast<int>(n), [&](auto size) { gram_sized<decltype(size)::value>(rinv_bt_, g_); });
+  if (!all_finite(g_)) {  // B = 1e200: G overflows, and every test after it would misread
+    fail(result, RiccatiStatus::kInputNotFinite,
+         "G = B R^-1 B^T overflows (entries beyond 1.8e308): rescale the inputs");
+    return false;
+  }
   // A warm start X0 with A - G X0 Hurwitz is a stabilising feedback: it certifies stabilisability.
   warm_lyapunov_ready_ = false;
   operator_reused_ = false;

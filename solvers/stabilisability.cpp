@@ -80,7 +80,7 @@ const StabilisabilityReport& StabilisabilityTest::check_staircase(
     if (!changed) break;
   }
   for (int j = 0; j < m; ++j) {
-    const double c = b_.col(j).norm();
+    const double c = b_.col(j).stableNorm();  // norm() overflows at entries of 1e155
     if (c > 0.0) b_.col(j) *= std::exp2(-std::round(std::log2(c)));
   }
   const double tol = settings_.rank_tolerance * std::max(a_.norm(), b_.norm());

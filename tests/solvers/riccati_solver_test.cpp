@@ -322,11 +322,31 @@ TEST_CASE("an X whose closed loop is not Hurwitz is never reported as solved (re
       }
     }
   }
+}
+
+TEST_CASE("input checks: an indefinite Q with a zero diagonal, a badly scaled R, G overflowing") {
+  const MatrixXd I2 = MatrixXd::Identity(2, 2);
+  // R badly scaled but regular (its rcond 1e-15 read as singular), and a G that overflows.
+  MatrixXd r_spread(2, 2), b_huge(1, 1), one(1, 1);
+  r_spread << 1e15, 0, 0, 1;
+  b_huge << 1e200;
+  one << 1;
+  for (const std::string& name : direct_backends()) {
+    INFO(name);
+    const MatrixXd a2 = (MatrixXd(2, 2) << 1, 0, 0, 2).finished();
+    const sdre::RiccatiResult spread =
+        sdre::make_riccati_solver(name)->solve({a2, MatrixXd::Identity(2, 2), I2, r_spread});
+    INFO(spread.detail);
+    CHECK(spread.ok());
+    const sdre::RiccatiResult huge =
+        sdre::make_riccati_solver(name)->solve({one, b_huge, one, one});
+    CHECK(huge.status == RiccatiStatus::kInputNotFinite);
+    CHECK_THAT(huge.detail, Catch::Contains("overflows"));
+  }
   // The symmetric indefinite Q with a zero diagonal that LDL^T's pivots took for PSD.
   MatrixXd a(2, 2), q(2, 2);
   a << 1, 0, 0, 2;
   q << 0, 1, 1, 0;
-  const MatrixXd I2 = MatrixXd::Identity(2, 2);
   for (const std::string& name : direct_backends()) {
     INFO(name);
     const sdre::RiccatiResult r = sdre::make_riccati_solver(name)->solve({a, I2, q, I2});
