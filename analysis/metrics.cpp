@@ -31,7 +31,11 @@ double settling_time(const std::vector<double>& t,
                      const Eigen::Ref<const Eigen::MatrixXd>& joint_error, double band_fraction) {
   check_shapes(t, joint_error);
   if (t.empty()) return -1.0;
-  const double band = band_fraction * joint_error.row(0).cwiseAbs().maxCoeff();
+  // 2 % (band_fraction) of the largest initial joint error. A run from the target itself (with
+  // an initial velocity) has none: then of its largest joint error over the run.
+  double reference = joint_error.row(0).cwiseAbs().maxCoeff();
+  if (reference == 0.0) reference = joint_error.cwiseAbs().maxCoeff();
+  const double band = band_fraction * reference;
   // Walk backwards to the last sample outside the band; settled from the next one.
   for (Eigen::Index k = joint_error.rows() - 1; k >= 0; --k) {
     if (joint_error.row(k).cwiseAbs().maxCoeff() > band) {

@@ -37,8 +37,8 @@ def nst_tension(model):
     """f_t(l) on every tendon, as core/nst_curve.cpp's NstCurve::evaluate: none at l <= 0 (slack)
     or where the curve is negative; beyond the fitted range the value and slope at its end
     (`end-slope`) or the polynomial itself. Returns the tensions and which tendons are slack
-    (l <= 0, or inside the fit where the curve is not positive: experiment_runner.cpp's count)
-    and which are out of the fitted range (l > 0)."""
+    (no tension, whichever part of the curve gives it: experiment_runner.cpp's count) and which
+    are out of the fitted range (l > 0)."""
     nst = model["tendons"]["nst"]
     c = np.array(nst["coefficients"])
     dc = np.polynomial.polynomial.polyder(c)
@@ -53,8 +53,8 @@ def nst_tension(model):
             at_end = np.polynomial.polynomial.polyval(end, c)
             slope = np.where(at_end > 0, np.polynomial.polynomial.polyval(end, dc), 0.0)
             f = np.where(outside, np.maximum(at_end, 0.0) + slope * (l - end), f)
-        slack = (l <= 0) | (~outside & (f <= 0))
-        return np.where(l > 0, np.maximum(f, 0.0), 0.0), slack, (l > 0) & outside
+        values = np.where(l > 0, np.maximum(f, 0.0), 0.0)
+        return values, values == 0.0, (l > 0) & outside
 
     return tension
 
@@ -94,7 +94,10 @@ def write_outputs(folder, model, Q, Rinv, sample_time, band, states, inputs, ric
         f.write(",".join(names) + "\n")
         f.writelines(",".join(map(repr, row)) + "\n" for row in rows.tolist())
     error = np.abs(e).max(axis=1)
-    beyond = np.nonzero(error > band * error[0])[0]
+    # 2 % of the largest initial joint error; of the largest over the run from the target itself
+    # (analysis/metrics.cpp's settling_time).
+    reference = error[0] if error[0] > 0 else error.max()
+    beyond = np.nonzero(error > band * reference)[0]
     # Settled from the sample after the last one outside the band; never, if that is the last.
     last = beyond[-1] if beyond.size else -1
     settled = t[last + 1] if last + 1 < samples else None

@@ -245,17 +245,6 @@ ExperimentConfig parse_experiment_file(const std::string& text, const std::strin
                                 ": missing required key 'q_initial_deg' (or 'q_initial')");
   }
   s.q_initial = *q_initial;
-  // The settling band is a fraction of the largest initial joint error (run_metrics): from the
-  // target itself it is empty, and no run would settle, however still it stays (review).
-  if ((s.q_initial - s.q_target).cwiseAbs().maxCoeff() == 0.0) {
-    scenario.required(scenario.has("q_initial") ? "q_initial" : "q_initial_deg")
-        .fail("an initial state off the target (q_target" +
-              std::string(scenario.has("q_target") || scenario.has("q_target_deg")
-                              ? ""
-                              : ", the arm file's operating point") +
-              "): the settling band, a fraction of the largest initial joint error, would be "
-              "empty");
-  }
   s.qdot_initial = Eigen::VectorXd::Zero(n);
   if (scenario.has("qdot_initial") && scenario.has("qdot_initial_deg_s")) {
     throw std::invalid_argument(scenario.where() +
@@ -264,6 +253,19 @@ ExperimentConfig parse_experiment_file(const std::string& text, const std::strin
   if (const auto v = scenario.optional("qdot_initial")) s.qdot_initial = v->as_vector_or_scalar(n);
   if (const auto v = scenario.optional("qdot_initial_deg_s")) {
     s.qdot_initial = v->as_vector_or_scalar(n) * kDeg;
+  }
+  // At rest on the target nothing moves, and the settling band (2 % of no error) is empty: a run
+  // within 4e-16 rad of the target reported that it never settles (review). With an initial
+  // velocity the band is a fraction of the run's largest joint error (analysis/metrics.cpp).
+  if ((s.q_initial - s.q_target).cwiseAbs().maxCoeff() == 0.0 &&
+      s.qdot_initial.cwiseAbs().maxCoeff() == 0.0) {
+    scenario.required(scenario.has("q_initial") ? "q_initial" : "q_initial_deg")
+        .fail("an initial state off the target (q_target" +
+              std::string(scenario.has("q_target") || scenario.has("q_target_deg")
+                              ? ""
+                              : ", the arm file's operating point") +
+              ") or an initial velocity: at rest on the target the arm does not move, and the "
+              "settling band, a fraction of the largest initial joint error, would be empty");
   }
   const YamlValue duration = scenario.required("duration");
   s.duration = duration.as_positive();

@@ -6,6 +6,7 @@
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <stdexcept>
 
 #include "sdre/version.hpp"
@@ -44,22 +45,45 @@ void remove_earlier_report(const std::string& dir) {
   if (fs::is_directory(folder / "figures", ec)) fs::remove_all(folder / "figures", ec);
 }
 
-std::vector<std::string> remove_stale_controller_folders(const std::string& dir,
-                                                         const std::vector<ControllerRun>& runs) {
+std::vector<std::string> earlier_controller_folders(const std::string& dir,
+                                                    const ExperimentConfig& config) {
   namespace fs = std::filesystem;
-  std::vector<std::string> removed;
+  std::vector<std::string> candidates;
   std::error_code ec;
   for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
     const std::string name = it->path().filename().string();
-    if (!it->is_directory(ec) || name == "figures") continue;
-    const bool in_this_run = std::any_of(
-        runs.begin(), runs.end(), [&](const ControllerRun& r) { return r.config.name == name; });
-    if (in_this_run || !fs::is_regular_file(it->path() / "trajectory.csv", ec)) continue;
-    removed.push_back(name);
+    if (!it->is_directory(ec)) continue;
+    const bool in_this_run = std::any_of(config.controllers.begin(), config.controllers.end(),
+                                         [&](const ControllerConfig& c) { return c.name == name; });
+    if (!in_this_run && fs::is_regular_file(it->path() / "trajectory.csv", ec))
+      candidates.push_back(name);
   }
-  // Removed after the walk: the iterator is not valid across removals of its entries.
-  for (const std::string& name : removed) fs::remove_all(fs::path(dir) / name);
-  return removed;
+  if (candidates.empty()) return candidates;  // the usual case: summary.json is not read
+  // Only what the earlier run's summary.json names as its controllers is sdre's to remove: a
+  // folder of the researcher's own with a trajectory.csv in it stays.
+  std::vector<std::string> listed;
+  try {
+    std::ifstream in(fs::path(dir) / "summary.json");
+    const nlohmann::json summary = nlohmann::json::parse(in);
+    for (const nlohmann::json& c : summary.at("controllers")) {
+      const std::string name = c.at("name").get<std::string>();
+      if (std::find(candidates.begin(), candidates.end(), name) != candidates.end())
+        listed.push_back(name);
+    }
+  } catch (const std::exception&) {
+    return {};  // no readable earlier summary: nothing is known to be sdre's
+  }
+  return listed;
+}
+
+std::string remove_folders(const std::string& dir, const std::vector<std::string>& names) {
+  std::string failures;
+  for (const std::string& name : names) {
+    std::error_code ec;
+    std::filesystem::remove_all(std::filesystem::path(dir) / name, ec);
+    if (ec) failures += (failures.empty() ? "" : "; ") + name + ": " + ec.message();
+  }
+  return failures;
 }
 
 std::string trajectory_csv_path(const std::string& dir, const std::string& controller) {

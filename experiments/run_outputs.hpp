@@ -21,11 +21,13 @@ nlohmann::json run_summary(const ExperimentConfig& config, const std::vector<Con
 // otherwise describe other results than the new summary.json (a report drawn after it is new).
 void remove_earlier_report(const std::string& dir);
 
-// With --force: removes each folder of `dir` that holds a trajectory.csv and is not one of
-// `runs` (an earlier run's controller, which the new summary.json does not list). Other files
-// and folders stay. Returns the folders removed.
-std::vector<std::string> remove_stale_controller_folders(const std::string& dir,
-                                                         const std::vector<ControllerRun>& runs);
+// With --force, before the run: the folders of `dir` that an earlier run's summary.json lists
+// as its controllers (each with a trajectory.csv) and that are not controllers of `config`,
+// which the new summary.json will not list. Other files and folders are none of sdre's.
+std::vector<std::string> earlier_controller_folders(const std::string& dir,
+                                                    const ExperimentConfig& config);
+// Removes dir/<name> for each name; returns what failed, in words (empty: all removed).
+std::string remove_folders(const std::string& dir, const std::vector<std::string>& names);
 
 // DIR/<controller>/trajectory.csv, its folder created (std::filesystem::filesystem_error if it
 // cannot be).

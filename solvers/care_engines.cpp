@@ -294,8 +294,10 @@ NewtonOutcome NewtonCare::iterate_sized(const PreparedCare& care, const RiccatiS
       // operator's unscaled rcond: A = diag(1, 2), B = (1, 1e-9) has a Kronecker rcond of
       // 3.8e-30 from scaling alone, with closed-loop poles -1.41 and -2 (review).
       out.rcond = last->rcond();
-      if (!converged && !std::isnan(out.rcond) && !(out.rcond >= last->settings().min_rcond))
+      if (!converged && !std::isnan(out.rcond) && !(out.rcond >= last->settings().min_rcond)) {
         out.status = RiccatiStatus::kNoConvergence;
+        out.singular_operator = true;
+      }
     }
     return out;
   };

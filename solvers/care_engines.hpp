@@ -52,6 +52,8 @@ struct NewtonOutcome {
   bool converged = false;  // reached the residual tolerance (or the step criterion)
   double residual = 0.0;   // normalised residual of the returned X
   double rcond = 0.0;      // of the last Lyapunov solve (NaN for Bartels-Stewart)
+  // The iteration stopped unconverged with that rcond below the Lyapunov solver's min_rcond.
+  bool singular_operator = false;
   // The fastest contraction rate measured over the chord steps (+inf when a reused operator had
   // to be replaced by a fresh factorisation; 0 when no rate was measured).
   double chord_rate = 0.0;

@@ -38,7 +38,7 @@ class NewtonKleinmanRiccatiSolver final : public RiccatiSolver {
     if (out.iterations > 0) result.rcond = out.rcond;
     if (out.status != RiccatiStatus::kSuccess) {
       result.status = out.status;
-      result.detail = !std::isnan(out.rcond) && !(out.rcond >= s.min_rcond)
+      result.detail = out.singular_operator
                           ? "the iteration stopped unconverged on a Lyapunov operator singular to "
                             "working precision (rcond " +
                                 std::to_string(out.rcond) + ")"

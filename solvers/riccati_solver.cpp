@@ -725,34 +725,59 @@ void RiccatiSolver::not_stabilising(RiccatiResult& result, double abscissa) cons
 
 bool RiccatiSolver::lyapunov_certifies_closed_loop(const PreparedCare& care,
                                                    const Eigen::MatrixXd& x) {
+  return lyapunov_proves_hurwitz(care.problem->A, g_, x, care.norm_a, certificate_);
+}
+
+bool lyapunov_proves_hurwitz(const Eigen::Ref<const Eigen::MatrixXd>& a_ref,
+                             const Eigen::MatrixXd& g_matrix, const Eigen::MatrixXd& x,
+                             double norm_a, HurwitzCertificateWorkspace& workspace) {
   // V(z) = z^T X z with X > 0 and Ac^T X + X Ac < 0 proves Ac = A - G X Hurwitz (Lyapunov). The
   // stabilising solution with Q > 0 passes: X > 0 and, by the CARE, Ac^T X + X Ac = -(Q + X G X)
   // up to the residual. Forming Ac and X Ac errs by at most about (n + 2) eps ||X|| (||A|| +
   // ||G|| ||X|| + ||Ac||) in norm, Cholesky's backward error is of that order: the margin of
-  // 8 times that keeps a pass a proof. A fail (Q singular, or not stabilising) is inconclusive.
-  const RiccatiProblem& p = *care.problem;
+  // 8 times that keeps a pass a proof, and X is factored less 8 (n + 2) eps ||X|| I, so that a
+  // Cholesky of rounding size cannot pass an X with a tiny negative eigenvalue. A fail (Q
+  // singular, or not stabilising) is inconclusive.
   const Eigen::Index n = x.rows();
   constexpr double kEps = std::numeric_limits<double>::epsilon();
+  const auto norm_1 = [](const auto& m) { return m.cwiseAbs().colwise().sum().maxCoeff(); };
+  const double norm_g = norm_1(g_matrix);
   bool holds = false;
   detail::with_static_size<2, 3, 4>(static_cast<int>(n), [&](auto size) {
     constexpr int kN = decltype(size)::value;
-    using Square = std::conditional_t<kN == 0, Eigen::MatrixXd, Eigen::Matrix<double, kN, kN>>;
-    const Eigen::Map<const Square, 0, Eigen::OuterStride<>> a(
-        p.A.data(), n, n, Eigen::OuterStride<>(p.A.outerStride()));
-    const Eigen::Map<const Square> g(g_.data(), n, n), xx(x.data(), n, n);
-    const auto norm_1 = [](const auto& m) { return m.cwiseAbs().colwise().sum().maxCoeff(); };
-    Square ac = a;
-    ac.noalias() -= g.lazyProduct(xx);
-    Eigen::LLT<Square> llt(xx);
-    if (llt.info() != Eigen::Success) return;
-    const double norm_x = norm_1(xx);
-    const double margin =
-        8.0 * double(n + 2) * kEps * norm_x * (care.norm_a + care.norm_g * norm_x + norm_1(ac));
-    const Square x_ac = xx.lazyProduct(ac);
-    Square minus_sum = -(x_ac + x_ac.transpose());
-    minus_sum.diagonal().array() -= margin;
-    llt.compute(minus_sum);
-    holds = llt.info() == Eigen::Success;
+    if constexpr (kN > 0) {  // the SDRE loop's sizes: fixed-size copies on the stack
+      using Square = Eigen::Matrix<double, kN, kN>;
+      const Eigen::Map<const Square, 0, Eigen::OuterStride<>> a(
+          a_ref.data(), n, n, Eigen::OuterStride<>(a_ref.outerStride()));
+      const Eigen::Map<const Square> g(g_matrix.data()), xx(x.data());
+      const double norm_x = norm_1(xx);
+      const double unit = 8.0 * double(n + 2) * kEps * norm_x;
+      Square shifted = xx;
+      shifted.diagonal().array() -= unit;
+      Eigen::LLT<Square> llt(shifted);
+      if (llt.info() != Eigen::Success) return;
+      Square ac = a;
+      ac.noalias() -= g.lazyProduct(xx);
+      const Square x_ac = xx.lazyProduct(ac);
+      Square minus_sum = -(x_ac + x_ac.transpose());
+      minus_sum.diagonal().array() -= unit * (norm_a + norm_g * norm_x + norm_1(ac));
+      llt.compute(minus_sum);
+      holds = llt.info() == Eigen::Success;
+    } else {  // on the workspace, which keeps its storage from one call to the next
+      const double norm_x = norm_1(x);
+      const double unit = 8.0 * double(n + 2) * kEps * norm_x;
+      workspace.sum = x;
+      workspace.sum.diagonal().array() -= unit;
+      workspace.llt.compute(workspace.sum);
+      if (workspace.llt.info() != Eigen::Success) return;
+      workspace.ac = a_ref;
+      workspace.ac.noalias() -= g_matrix.lazyProduct(x);
+      workspace.product.noalias() = x.lazyProduct(workspace.ac);
+      workspace.sum = -(workspace.product + workspace.product.transpose());
+      workspace.sum.diagonal().array() -= unit * (norm_a + norm_g * norm_x + norm_1(workspace.ac));
+      workspace.llt.compute(workspace.sum);
+      holds = workspace.llt.info() == Eigen::Success;
+    }
   });
   return holds;
 }

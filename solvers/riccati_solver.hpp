@@ -96,9 +96,10 @@ struct RiccatiSettings {
   double max_accepted_residual = 1e-8;
   // Q symmetric: ||Q - Q^T||_1 <= symmetry_tolerance * ||Q||_1 (likewise R).
   double symmetry_tolerance = 1e-12;
-  // Q PSD: every pivot of its pivoted LDL^T >= -psd_tolerance * ||Q||_1.
+  // Q PSD: every eigenvalue of Q >= -psd_tolerance * ||Q||_1.
   double psd_tolerance = 1e-12;
-  // R PD: its Cholesky factor exists and rcond(R) >= r_min_rcond.
+  // R PD: its Cholesky factor exists and rcond(R) >= r_min_rcond, or that of D^-1/2 R D^-1/2,
+  // D = diag(R) (a regular R with a wide spread of scales).
   double r_min_rcond = 1e-14;
   // Stabilisability test tolerances (see stabilisability.hpp).
   StabilisabilitySettings stabilisability{};
@@ -125,10 +126,11 @@ struct RiccatiSettings {
   // eigenvalues, as SLICOT SB02MD reports them); otherwise one eigenvalue computation of an n x n.
   bool compute_closed_loop_eigenvalues = true;
   // Newton-Kleinman: estimate the rcond of the last Kronecker system (Hager's estimator, about
-  // ten triangular solves, a fifth of a warm solve at n = 4) and fail below
-  // LyapunovSettings::min_rcond. With false, result.rcond is NaN; the iteration still stops on an
-  // exactly singular system, and from a stabilising start every step's closed loop is Hurwitz
-  // (Kleinman), so its Lyapunov operator is regular. The Schur backend always estimates rcond(U11).
+  // ten triangular solves, a fifth of a warm solve at n = 4) and fail an unconverged iteration
+  // below LyapunovSettings::min_rcond (a converged X is judged by its residual and closed loop).
+  // With false, result.rcond is NaN; the iteration still stops on an exactly singular system, and
+  // from a stabilising start every step's closed loop is Hurwitz (Kleinman), so its Lyapunov
+  // operator is regular. The Schur backend always estimates rcond(U11).
   bool estimate_rcond = true;
 };
 
@@ -187,6 +189,19 @@ struct PreparedCare {
   const Eigen::LLT<Eigen::MatrixXd>* r_llt = nullptr;  // Cholesky factor of R
 };
 
+// The workspace of lyapunov_proves_hurwitz above 4 states (kept, so that it allocates once).
+struct HurwitzCertificateWorkspace {
+  Eigen::MatrixXd ac, product, sum;
+  Eigen::LLT<Eigen::MatrixXd> llt;
+};
+
+// A proof that A - G X is Hurwitz: X > 0 and (A - G X)^T X + X (A - G X) < 0 by Cholesky, each
+// with a margin for the rounding of forming and factoring it (Lyapunov's theorem with V = z^T X z).
+// True proves it; false is inconclusive (Q singular, or not Hurwitz). norm_a = ||A||_1.
+bool lyapunov_proves_hurwitz(const Eigen::Ref<const Eigen::MatrixXd>& a, const Eigen::MatrixXd& g,
+                             const Eigen::MatrixXd& x, double norm_a,
+                             HurwitzCertificateWorkspace& workspace);
+
 class RiccatiSolver {
  public:
   explicit RiccatiSolver(RiccatiSettings settings) : settings_(settings) {}
@@ -237,8 +252,7 @@ class RiccatiSolver {
   bool lyapunov_inequality_holds();
   // residual_ <- Ac^T P + P Ac for ac_ and p_ (work_ holds P Ac).
   void form_lyapunov_sum();
-  // X > 0 and Ac^T X + X Ac < 0 for Ac = A - G X, by Cholesky with a margin for rounding: true
-  // proves A - G X Hurwitz (false: inconclusive). Allocates nothing for n <= 4.
+  // lyapunov_proves_hurwitz for the problem's A and G.
   bool lyapunov_certifies_closed_loop(const PreparedCare& care, const Eigen::MatrixXd& x);
   // result <- kNoConvergence, "the computed X is not stabilising (spectral abscissa ...)".
   void not_stabilising(RiccatiResult& result, double abscissa) const;
@@ -249,6 +263,7 @@ class RiccatiSolver {
   // Workspace of solve() (sized on the first call for an (n, m)).
   Eigen::MatrixXd g_, rinv_bt_, warm_, ac_, work_, residual_, identity_, p_;
   Eigen::LLT<Eigen::MatrixXd> p_llt_;
+  HurwitzCertificateWorkspace certificate_;
   LyapunovSolver warm_lyapunov_;
   bool warm_lyapunov_ready_ = false;
   // warm_lyapunov_ and p_ hold a factorised operator and its P > 0 from an earlier Hurwitz test,

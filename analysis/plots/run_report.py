@@ -531,7 +531,7 @@ report generated {generated}.</p>
 <h2>Metrics</h2>
 {metrics_table(controllers, trajs)}
 <p class="muted">Settling time, IAE and ITAE are over the joint errors; slack samples are samples
-with a tendon at l &le; 0, out-of-range samples those with an elongation outside the NST fitted range.</p>
+with a tendon without tension (l &le; 0, or the fitted curve at zero), out-of-range samples those with an elongation outside the NST fitted range.</p>
 <h2>Riccati solver</h2>
 {solver_table(controllers)}
 <h2>Figures</h2>

@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 #include <atomic>
 #include <csignal>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 
@@ -39,6 +40,9 @@ void run(const RunCommandOptions& options) {
   }
   const ExperimentSetup setup = make_experiment_setup(config);  // before the folder: its errors
   prepare_output_directory(options.out, options.force);         // leave nothing behind
+  // Read before the new summary.json replaces the earlier one, removed once the run is written.
+  const std::vector<std::string> stale =
+      options.force ? earlier_controller_folders(options.out, config) : std::vector<std::string>{};
 
   g_stop.store(false);
   std::signal(SIGINT, request_stop);
@@ -69,7 +73,8 @@ void run(const RunCommandOptions& options) {
   std::signal(SIGTERM, SIG_DFL);
   write_run_outputs(options.out, config, runs, status, reason);
   if (options.force) {  // what an earlier run left would sit beside the new summary.json
-    remove_stale_controller_folders(options.out, runs);
+    const std::string failures = remove_folders(options.out, stale);
+    if (!failures.empty()) std::cerr << "sdre: warning: could not remove " << failures << "\n";
     remove_earlier_report(options.out);
   }
   // The data is on disk; a report that cannot be drawn is a warning, not a failed run.
@@ -93,6 +98,11 @@ void run(const RunCommandOptions& options) {
                 << " fallbacks";
       if (!r.reason.empty()) std::cout << "\n  " << r.reason;
       std::cout << "\n";
+    }
+    for (const std::string& name : stale) {
+      if (std::filesystem::exists(std::filesystem::path(options.out) / name)) continue;
+      std::cout << "removed: " << options.out << "/" << name
+                << "/ (a controller of the earlier run)\n";
     }
     std::cout << "results: " << options.out << "/summary.json\n";
     if (!report_line.empty()) std::cout << report_line << "\n";

@@ -9,8 +9,9 @@ namespace {
 
 // Eleven samples 0.1 s apart, 2 joints and 2 tendons, every number chosen so that each metric of
 // summary.json can be worked out by hand (the expected values below).
-sdre::Trajectory hand_trajectory() {
-  const double e1[11] = {1.0, 0.8, 0.6, 0.4, 0.2, 0.0, -0.1, -0.05, 0.01, 0.005, 0.001};
+// first_error: e_1(0), 0 for a start on the target.
+sdre::Trajectory hand_trajectory(double first_error = 1.0) {
+  const double e1[11] = {first_error, 0.8, 0.6, 0.4, 0.2, 0.0, -0.1, -0.05, 0.01, 0.005, 0.001};
   const double e2[11] = {0.0, 0.5, 0.2, -0.3, 0.1, 0.05, 0.0, 0.0, 0.0, 0.0, 0.0};
   sdre::Trajectory trajectory;
   trajectory.joints = 2;
@@ -64,6 +65,13 @@ TEST_CASE("run metrics: each of summary.json's numbers on a trajectory worked ou
   last.tension = Eigen::Vector2d(1.0, 1.0);
   late.samples.push_back(last);
   CHECK_FALSE(sdre::compute_run_metrics(late, 0.02).settling_time_s.has_value());
+
+  // From the target itself (a velocity kick): the band is 2 % of the run's largest joint error,
+  // |e_1| = 0.8 at k = 1, so 0.016; the last sample beyond it is k = 7 (-0.05). With the band of
+  // no initial error (0), the run's last sample (0.001) was beyond it: never settled.
+  const sdre::RunMetrics k = sdre::compute_run_metrics(hand_trajectory(0.0), 0.02);
+  REQUIRE(k.settling_time_s.has_value());
+  CHECK(*k.settling_time_s == Approx(0.8).epsilon(1e-15));
 }
 
 TEST_CASE("run metrics: the solver statistics worked out by hand", "[metrics]") {

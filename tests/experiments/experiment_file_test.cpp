@@ -162,6 +162,8 @@ TEST_CASE("experiment file: what the run would misread or trip over later is an 
              Catch::Contains("scenario.q_initial_deg") && Catch::Contains("off the target") &&
                  Catch::Contains("settling band"));
   CHECK_NOTHROW(load_changed("q_initial_deg: [-45, 0]", "q_initial_deg: [-45, 89.999]"));
+  CHECK_NOTHROW(load_changed("q_initial_deg: [-45, 0]",  // a velocity kick from the target
+                             "q_initial_deg: [-45, 90], qdot_initial_deg_s: [0, 100]"));
 }
 
 TEST_CASE("experiment file: the certificate section", "[experiment-file][certificate]") {

@@ -84,6 +84,8 @@ TEST_CASE("sdre run --force: an earlier run's controllers and report do not stay
   dir.write("out/figures/joint_error_q1.png", "an earlier figure");
   dir.write("out/notes.txt", "the researcher's own file\n");
   dir.write("out/mine/data.csv", "a folder that is no controller's\n");
+  // A trajectory.csv that no earlier summary.json lists (the Python loop's --out writes one).
+  dir.write("out/python/trajectory.csv", "t,dq_1\n0,1\n");
   const std::string sdre_only = dir.write(
       "sdre-only.yaml", "arm: " + sdre::test::source_path("data/arms/nakayama2015-printed.yaml") +
                             "\nscenario: {q_initial_deg: [-45, 0], duration: 0.01}\n"
@@ -104,6 +106,7 @@ TEST_CASE("sdre run --force: an earlier run's controllers and report do not stay
   // Files and folders no sdre run wrote stay.
   CHECK(read(out + "/notes.txt") == "the researcher's own file\n");
   CHECK(std::filesystem::exists(out + "/mine/data.csv"));
+  CHECK(std::filesystem::exists(out + "/python/trajectory.csv"));
 }
 
 TEST_CASE("sdre run: the same inputs give the same results, timings aside", "[cli][run]") {

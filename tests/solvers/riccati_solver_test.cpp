@@ -293,6 +293,43 @@ TEST_CASE("each status is reported for a problem that provokes it, with NaN X") 
   CHECK(sdre::to_string(RiccatiStatus::kNotStabilisable) == "(A, B) is not stabilisable");
 }
 
+TEST_CASE("the Lyapunov proof of a Hurwitz closed loop passes the stabilising X only") {
+  // Decoupled scalar CAREs 2 a x - x^2 + q = 0 (B = R = I): x = a +- sqrt(a^2 + q), the + root
+  // stabilising (a - x < 0). At 2 and 4 states (fixed sizes) and at 5 (the workspace).
+  sdre::HurwitzCertificateWorkspace workspace;
+  for (int n : {2, 4, 5}) {
+    INFO("n = " << n);
+    Eigen::VectorXd a(n), q(n);
+    for (int i = 0; i < n; ++i) {
+      a(i) = 1.0 + i;
+      q(i) = 1.0;
+    }
+    const MatrixXd A = a.asDiagonal(), G = MatrixXd::Identity(n, n);
+    const Eigen::VectorXd plus = a + (a.array().square() + q.array()).sqrt().matrix();
+    const Eigen::VectorXd minus = a - (a.array().square() + q.array()).sqrt().matrix();
+    const double norm_a = A.cwiseAbs().colwise().sum().maxCoeff();
+    // Seen through a rotation, so that the matrices are full.
+    const MatrixXd V = Eigen::HouseholderQR<MatrixXd>(MatrixXd::Random(n, n)).householderQ();
+    const auto rotated = [&](const MatrixXd& m) { return (V.transpose() * m * V).eval(); };
+    const MatrixXd stabilising = rotated(plus.asDiagonal());
+    CHECK(sdre::lyapunov_proves_hurwitz(rotated(A), G, stabilising, norm_a, workspace));
+    // Another solution of the same CARE, one mode on the anti-stabilising root (X indefinite).
+    Eigen::VectorXd other = plus;
+    other(n - 1) = minus(n - 1);
+    CHECK_FALSE(sdre::lyapunov_proves_hurwitz(rotated(A), G, rotated(other.asDiagonal()), norm_a,
+                                              workspace));
+    // Q singular on the last mode: X = 0 there is PSD and solves the CARE, its mode unstable.
+    Eigen::VectorXd semi = plus;
+    semi(n - 1) = 0.0;
+    CHECK_FALSE(sdre::lyapunov_proves_hurwitz(rotated(A), G, rotated(semi.asDiagonal()), norm_a,
+                                              workspace));
+    const MatrixXd ra = rotated(A);
+    const sdre::test::AllocationCounter counter;  // the workspace is sized: nothing more
+    CHECK(sdre::lyapunov_proves_hurwitz(ra, G, stabilising, norm_a, workspace));
+    CHECK(counter.count() == 0);
+  }
+}
+
 TEST_CASE("an X whose closed loop is not Hurwitz is never reported as solved (review)") {
   // A badly scaled random problem (n = 8, m = 1, entries of A up to 2.6e6): U11 of the Schur
   // backend is singular to within 2.4e-16 and its X leaves A - G X unstable (abscissa +2.59),
