@@ -725,12 +725,34 @@ void RiccatiSolver::not_stabilising(RiccatiResult& result, double abscissa) cons
 
 bool RiccatiSolver::lyapunov_certifies_closed_loop(const PreparedCare& care,
                                                    const Eigen::MatrixXd& x) {
-  return lyapunov_proves_hurwitz(care.problem->A, g_, x, care.norm_a, certificate_);
+  return lyapunov_proves_hurwitz(care.problem->A, g_, x, care.norm_a, care.norm_g, certificate_);
 }
+
+namespace {
+// Does the symmetric kN x kN matrix m (column-major, its lower triangle read) have a Cholesky
+// factor, every pivot positive? Overwrites m. Plain loops: Eigen's LLT cost five times as many
+// instructions at n = 4 (the certificate of every SDRE sample).
+template <int kN>
+bool cholesky_succeeds(std::array<double, kN * kN>& m) {
+  for (int j = 0; j < kN; ++j) {
+    double pivot = m[j + j * kN];
+    for (int k = 0; k < j; ++k) pivot -= m[j + k * kN] * m[j + k * kN];
+    if (!(pivot > 0.0)) return false;  // also NaN
+    const double root = std::sqrt(pivot);
+    m[j + j * kN] = root;
+    for (int i = j + 1; i < kN; ++i) {
+      double v = m[i + j * kN];
+      for (int k = 0; k < j; ++k) v -= m[i + k * kN] * m[j + k * kN];
+      m[i + j * kN] = v / root;
+    }
+  }
+  return true;
+}
+}  // namespace
 
 bool lyapunov_proves_hurwitz(const Eigen::Ref<const Eigen::MatrixXd>& a_ref,
                              const Eigen::MatrixXd& g_matrix, const Eigen::MatrixXd& x,
-                             double norm_a, HurwitzCertificateWorkspace& workspace) {
+                             double norm_a, double norm_g, HurwitzCertificateWorkspace& workspace) {
   // V(z) = z^T X z with X > 0 and Ac^T X + X Ac < 0 proves Ac = A - G X Hurwitz (Lyapunov). The
   // stabilising solution with Q > 0 passes: X > 0 and, by the CARE, Ac^T X + X Ac = -(Q + X G X)
   // up to the residual. Forming Ac and X Ac errs by at most about (n + 2) eps ||X|| (||A|| +
@@ -741,28 +763,48 @@ bool lyapunov_proves_hurwitz(const Eigen::Ref<const Eigen::MatrixXd>& a_ref,
   const Eigen::Index n = x.rows();
   constexpr double kEps = std::numeric_limits<double>::epsilon();
   const auto norm_1 = [](const auto& m) { return m.cwiseAbs().colwise().sum().maxCoeff(); };
-  const double norm_g = norm_1(g_matrix);
   bool holds = false;
   detail::with_static_size<2, 3, 4>(static_cast<int>(n), [&](auto size) {
     constexpr int kN = decltype(size)::value;
-    if constexpr (kN > 0) {  // the SDRE loop's sizes: fixed-size copies on the stack
-      using Square = Eigen::Matrix<double, kN, kN>;
-      const Eigen::Map<const Square, 0, Eigen::OuterStride<>> a(
-          a_ref.data(), n, n, Eigen::OuterStride<>(a_ref.outerStride()));
-      const Eigen::Map<const Square> g(g_matrix.data()), xx(x.data());
-      const double norm_x = norm_1(xx);
-      const double unit = 8.0 * double(n + 2) * kEps * norm_x;
-      Square shifted = xx;
-      shifted.diagonal().array() -= unit;
-      Eigen::LLT<Square> llt(shifted);
-      if (llt.info() != Eigen::Success) return;
-      Square ac = a;
-      ac.noalias() -= g.lazyProduct(xx);
-      const Square x_ac = xx.lazyProduct(ac);
-      Square minus_sum = -(x_ac + x_ac.transpose());
-      minus_sum.diagonal().array() -= unit * (norm_a + norm_g * norm_x + norm_1(ac));
-      llt.compute(minus_sum);
-      holds = llt.info() == Eigen::Success;
+    if constexpr (kN > 0) {  // the SDRE loop's sizes: plain loops on the stack (once a sample)
+      const double* a = a_ref.data();
+      const Eigen::Index lda = a_ref.outerStride();
+      const double* g = g_matrix.data();
+      const double* xx = x.data();
+      std::array<double, kN * kN> m{}, ac{};
+      double norm_x = 0.0;
+      for (int j = 0; j < kN; ++j) {
+        double column = 0.0;
+        for (int i = 0; i < kN; ++i) column += std::abs(xx[i + j * kN]);
+        norm_x = std::max(norm_x, column);
+      }
+      const double unit = 8.0 * double(kN + 2) * kEps * norm_x;
+      for (int k = 0; k < kN * kN; ++k) m[k] = xx[k];
+      for (int i = 0; i < kN; ++i) m[i + i * kN] -= unit;
+      if (!cholesky_succeeds<kN>(m)) return;
+      double norm_ac = 0.0;
+      for (int j = 0; j < kN; ++j) {  // Ac = A - G X
+        for (int i = 0; i < kN; ++i) ac[i + j * kN] = a[i + j * lda];
+        for (int k = 0; k < kN; ++k) {
+          const double xkj = xx[k + j * kN];
+          for (int i = 0; i < kN; ++i) ac[i + j * kN] -= g[i + k * kN] * xkj;
+        }
+        double column = 0.0;
+        for (int i = 0; i < kN; ++i) column += std::abs(ac[i + j * kN]);
+        norm_ac = std::max(norm_ac, column);
+      }
+      std::array<double, kN * kN> x_ac{};
+      for (int j = 0; j < kN; ++j) {  // X Ac
+        for (int k = 0; k < kN; ++k) {
+          const double akj = ac[k + j * kN];
+          for (int i = 0; i < kN; ++i) x_ac[i + j * kN] += xx[i + k * kN] * akj;
+        }
+      }
+      const double margin = unit * (norm_a + norm_g * norm_x + norm_ac);
+      for (int j = 0; j < kN; ++j)
+        for (int i = 0; i < kN; ++i) m[i + j * kN] = -(x_ac[i + j * kN] + x_ac[j + i * kN]);
+      for (int i = 0; i < kN; ++i) m[i + i * kN] -= margin;
+      holds = cholesky_succeeds<kN>(m);
     } else {  // on the workspace, which keeps its storage from one call to the next
       const double norm_x = norm_1(x);
       const double unit = 8.0 * double(n + 2) * kEps * norm_x;

@@ -197,9 +197,10 @@ struct HurwitzCertificateWorkspace {
 
 // A proof that A - G X is Hurwitz: X > 0 and (A - G X)^T X + X (A - G X) < 0 by Cholesky, each
 // with a margin for the rounding of forming and factoring it (Lyapunov's theorem with V = z^T X z).
-// True proves it; false is inconclusive (Q singular, or not Hurwitz). norm_a = ||A||_1.
+// True proves it; false is inconclusive (Q singular, or not Hurwitz). norm_a = ||A||_1,
+// norm_g = ||G||_1.
 bool lyapunov_proves_hurwitz(const Eigen::Ref<const Eigen::MatrixXd>& a, const Eigen::MatrixXd& g,
-                             const Eigen::MatrixXd& x, double norm_a,
+                             const Eigen::MatrixXd& x, double norm_a, double norm_g,
                              HurwitzCertificateWorkspace& workspace);
 
 class RiccatiSolver {

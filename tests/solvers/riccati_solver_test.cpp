@@ -307,25 +307,25 @@ TEST_CASE("the Lyapunov proof of a Hurwitz closed loop passes the stabilising X 
     const MatrixXd A = a.asDiagonal(), G = MatrixXd::Identity(n, n);
     const Eigen::VectorXd plus = a + (a.array().square() + q.array()).sqrt().matrix();
     const Eigen::VectorXd minus = a - (a.array().square() + q.array()).sqrt().matrix();
-    const double norm_a = A.cwiseAbs().colwise().sum().maxCoeff();
+    const double norm_a = A.cwiseAbs().colwise().sum().maxCoeff(), norm_g = 1.0;
     // Seen through a rotation, so that the matrices are full.
     const MatrixXd V = Eigen::HouseholderQR<MatrixXd>(MatrixXd::Random(n, n)).householderQ();
     const auto rotated = [&](const MatrixXd& m) { return (V.transpose() * m * V).eval(); };
     const MatrixXd stabilising = rotated(plus.asDiagonal());
-    CHECK(sdre::lyapunov_proves_hurwitz(rotated(A), G, stabilising, norm_a, workspace));
+    CHECK(sdre::lyapunov_proves_hurwitz(rotated(A), G, stabilising, norm_a, norm_g, workspace));
     // Another solution of the same CARE, one mode on the anti-stabilising root (X indefinite).
     Eigen::VectorXd other = plus;
     other(n - 1) = minus(n - 1);
     CHECK_FALSE(sdre::lyapunov_proves_hurwitz(rotated(A), G, rotated(other.asDiagonal()), norm_a,
-                                              workspace));
+                                              norm_g, workspace));
     // Q singular on the last mode: X = 0 there is PSD and solves the CARE, its mode unstable.
     Eigen::VectorXd semi = plus;
     semi(n - 1) = 0.0;
     CHECK_FALSE(sdre::lyapunov_proves_hurwitz(rotated(A), G, rotated(semi.asDiagonal()), norm_a,
-                                              workspace));
+                                              norm_g, workspace));
     const MatrixXd ra = rotated(A);
     const sdre::test::AllocationCounter counter;  // the workspace is sized: nothing more
-    CHECK(sdre::lyapunov_proves_hurwitz(ra, G, stabilising, norm_a, workspace));
+    CHECK(sdre::lyapunov_proves_hurwitz(ra, G, stabilising, norm_a, norm_g, workspace));
     CHECK(counter.count() == 0);
   }
 }
