@@ -382,7 +382,7 @@ NewtonOutcome NewtonCare::iterate_sized(const PreparedCare& care, const RiccatiS
       ls = first->resolve(r_, step_);
     } else {
       last = &lyapunov_;
-      ac = ConstView(a_ref.data(), n, n);
+      ac = a_ref;  // a_ref may have an outer stride (a block of a larger matrix)
       ac.noalias() -= g * x;
       ls = lyapunov_.solve(ac_, r_, step_);
     }

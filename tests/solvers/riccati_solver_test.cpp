@@ -428,6 +428,31 @@ TEST_CASE("a barely controllable mode: the residual sees the error, and refineme
   }
 }
 
+TEST_CASE("A given as a block of a larger matrix (an outer stride) solves as a copy would") {
+  // RiccatiProblem holds Eigen::Ref, which takes a block with its outer stride: Newton's closed
+  // loop was formed as if A were contiguous (review).
+  const PaperSdre p = load_paper();
+  MatrixXd big = MatrixXd::Constant(7, 7, 1e3);
+  big.topLeftCorner(4, 4) = p.A;
+  const MatrixXd B = p.B(dq2_at(500));
+  const sdre::RiccatiResult exact = sdre::make_riccati_solver("schur")->solve({p.A, B, p.Q, p.R});
+  REQUIRE(exact.ok());
+  const MatrixXd poor = 1.5 * exact.X;  // a stabilising start that needs Newton steps
+  for (const std::string& name : direct_backends()) {
+    INFO(name);
+    for (const MatrixXd* warm : {static_cast<const MatrixXd*>(nullptr), &poor}) {
+      INFO((warm != nullptr ? "warm" : "cold"));
+      sdre::RiccatiResult rb, rc;
+      sdre::make_riccati_solver(name)->solve({big.topLeftCorner(4, 4), B, p.Q, p.R}, warm, rb);
+      sdre::make_riccati_solver(name)->solve({p.A, B, p.Q, p.R}, warm, rc);
+      INFO(rb.detail);
+      REQUIRE(rb.ok());
+      REQUIRE(rc.ok());
+      CHECK((rb.X - rc.X).norm() <= 1e-13 * rc.X.norm());
+    }
+  }
+}
+
 TEST_CASE("a non-stabilising warm start falls back to a cold start") {
   MatrixXd A(2, 2), B(2, 1), R(1, 1);
   A << 1, 1, 0, 2;  // unstable: X0 = 0 is not stabilising
