@@ -226,7 +226,6 @@ void NewtonCare::resize(int n) {
   v_.resize(n, n);
   gn_.resize(n, n);
   best_.resize(n, n);
-  warm_.resize(n, n);
   lyapunov_.resize(n);
 }
 
@@ -270,9 +269,9 @@ NewtonOutcome NewtonCare::iterate_sized(const PreparedCare& care, const RiccatiS
   const Eigen::Ref<const Eigen::MatrixXd>& q = care.problem->Q;
   View x(x_matrix.data(), n, n), r(r_.data(), n, n), work(work_.data(), n, n);
   View step(step_.data(), n, n), v(v_.data(), n, n), gn(gn_.data(), n, n);
-  View best(best_.data(), n, n), ac(ac_.data(), n, n), warm(warm_.data(), n, n);
+  View best(best_.data(), n, n), ac(ac_.data(), n, n);
   auto residual_of = [&](const Eigen::MatrixXd& xx) {
-    return care_residual(a_ref, *care.G, q, xx, r_, work_, care.norm_a, care.norm_g, care.norm_q);
+    return care_residual(a_ref, *care.G, q, xx, r_, work_, care.norm_q);
   };
   auto norm1_of = [](const auto& m) { return m.cwiseAbs().colwise().sum().maxCoeff(); };
   LyapunovSolver* first = first_step_lyapunov;
@@ -354,16 +353,16 @@ NewtonOutcome NewtonCare::iterate_sized(const PreparedCare& care, const RiccatiS
     last = first;
     constexpr int kMaxReusedChordSteps = 6;
     const double nan = std::numeric_limits<double>::quiet_NaN();
-    warm = x;
     if (first->resolve(r_, work_) == LyapunovStatus::kSuccess) {
       const ChordEnd end = chord_steps(nan, nan, kMaxReusedChordSteps);
       if (end == ChordEnd::kConverged) return done(true);
     }
     // Newton's steps keep A - G X Hurwitz from a stabilising X (Kleinman), which the warm start
     // is (certified) and the chord iterates need not be: from one of them they converged to
-    // another solution of the CARE (review). So they start from the warm start again.
+    // another solution of the CARE (review). So they start from the warm start again (x's value
+    // on entry: a reused operator comes with a warm start only).
     if (out.iterations > 0) {
-      x = warm;
+      x = ConstView(care.warm_start->data(), n, n);
       out.residual = residual_of(x_matrix);  // r_ too, the first Newton step's right-hand side
     }
     out.chord_rate = std::numeric_limits<double>::infinity();  // the next solve refactorises

@@ -90,7 +90,6 @@ class NewtonCare {
   void resize(int n);
   int n_ = -1;
   Eigen::MatrixXd r_, work_, ac_, step_, v_, gn_, best_;
-  Eigen::MatrixXd warm_;  // the warm start, restored when chord steps on a reused operator falter
   LyapunovSolver lyapunov_;
 };
 

@@ -196,19 +196,19 @@ std::string shape(const Eigen::Ref<const Eigen::MatrixXd>& m) {
   return std::to_string(m.rows()) + "x" + std::to_string(m.cols());
 }
 
-// R(X) = A^T X + X A - X G X + Q for symmetric X (A^T X = (X A)^T), with ||R(X)||_1 and ||X||_1.
-// On raw column-major arrays (leading dimensions lda.., a local product buffer when the size is
-// static) so that the compiler sees no aliasing and unrolls the fixed sizes. The summation order
-// (each product entry summed over k in order, X G X summed before it is subtracted) is kept as
-// it was: the Schur backend's refinement decisions compare this residual with a threshold near
-// rounding level (solvers/README.md, "Left to do"). Every product is formed a column at a time,
-// column_j += M(:, k) * N(k, j) for k in order, which sums each entry in that order and runs
-// down contiguous columns (two or four rows an instruction).
+// R(X) = A^T X + X A - X G X + Q for symmetric X (A^T X = (X A)^T), with ||R(X)||_1, ||X A||_1 and
+// ||X G X||_1. On raw column-major arrays (leading dimensions lda.., a local product buffer when
+// the size is static) so that the compiler sees no aliasing and unrolls the fixed sizes. The
+// summation order (each product entry summed over k in order, X G X summed before it is subtracted)
+// is kept as it was: the Schur backend's refinement decisions compare this residual with a
+// threshold near rounding level (solvers/README.md, "Left to do"). Every product is formed a column
+// at a time, column_j += M(:, k) * N(k, j) for k in order, which sums each entry in that order and
+// runs down contiguous columns (two or four rows an instruction).
 template <int kN>
 [[gnu::always_inline]] inline void care_residual_body(
     const double* a, Eigen::Index lda, const double* g, Eigen::Index ldg, const double* q,
     Eigen::Index ldq, const double* x, Eigen::Index ldx, double* residual, double* work_buffer,
-    int runtime_n, double& norm_residual, double& norm_x, double& norm_xa, double& norm_xgx) {
+    int runtime_n, double& norm_residual, double& norm_xa, double& norm_xgx) {
   const int n = kN > 0 ? kN : runtime_n;
   std::array<double, (kN > 0 ? kN * kN : 1)> local{};
   double* work = kN > 0 ? local.data() : work_buffer;
@@ -235,7 +235,7 @@ template <int kN>
       for (int i = 0; i < n; ++i) work[i + j * n] += g[i + k * ldg] * xkj;
     }
   }
-  norm_residual = norm_x = norm_xgx = 0.0;
+  norm_residual = norm_xgx = 0.0;
   for (int j = 0; j < n; ++j) {  // residual -= X (G X), each entry of X G X summed first
     double column_xgx = 0.0;
     if constexpr (kN > 0) {
@@ -257,13 +257,9 @@ template <int kN>
       }
     }
     norm_xgx = std::max(norm_xgx, column_xgx);
-    double column_r = 0.0, column_x = 0.0;
-    for (int i = 0; i < n; ++i) {
-      column_r += std::abs(residual[i + j * n]);
-      column_x += std::abs(x[i + j * ldx]);
-    }
+    double column_r = 0.0;
+    for (int i = 0; i < n; ++i) column_r += std::abs(residual[i + j * n]);
     norm_residual = std::max(norm_residual, column_r);
-    norm_x = std::max(norm_x, column_x);
   }
 }
 
@@ -274,7 +270,7 @@ SDRE_SIMD_CLONES void care_residual_kernel4(const double* a, Eigen::Index lda, c
                                             const double* x, Eigen::Index ldx, double* residual,
                                             double* norms) {
   care_residual_body<4>(a, lda, g, ldg, q, ldq, x, ldx, residual, nullptr, 4, norms[0], norms[1],
-                        norms[2], norms[3]);
+                        norms[2]);
 }
 
 struct RegistryEntry {
@@ -323,19 +319,19 @@ double care_residual(const Eigen::Ref<const Eigen::MatrixXd>& a,
                      const Eigen::Ref<const Eigen::MatrixXd>& q,
                      const Eigen::Ref<const Eigen::MatrixXd>& x, Eigen::MatrixXd& residual,
                      Eigen::MatrixXd& work) {
-  return care_residual(a, g, q, x, residual, work, norm1(a), norm1(g), norm1(q));
+  return care_residual(a, g, q, x, residual, work, norm1(q));
 }
 
 double care_residual(const Eigen::Ref<const Eigen::MatrixXd>& a,
                      const Eigen::Ref<const Eigen::MatrixXd>& g,
                      const Eigen::Ref<const Eigen::MatrixXd>& q,
                      const Eigen::Ref<const Eigen::MatrixXd>& x, Eigen::MatrixXd& residual,
-                     Eigen::MatrixXd& work, double norm_a, double norm_g, double norm_q) {
+                     Eigen::MatrixXd& work, double norm_q) {
   const int n = static_cast<int>(a.rows());
   residual.resize(n, n);
   work.resize(n, n);
-  // norms: ||R(X)||_1, ||X||_1, ||X A||_1, ||X G X||_1.
-  std::array<double, 4> norms{};
+  // norms: ||R(X)||_1, ||X A||_1, ||X G X||_1.
+  std::array<double, 3> norms{};
   if (n == 4) {
     care_residual_kernel4(a.data(), a.outerStride(), g.data(), g.outerStride(), q.data(),
                           q.outerStride(), x.data(), x.outerStride(), residual.data(),
@@ -344,17 +340,16 @@ double care_residual(const Eigen::Ref<const Eigen::MatrixXd>& a,
     detail::with_static_size<2, 6>(n, [&](auto size) {
       care_residual_body<size()>(a.data(), a.outerStride(), g.data(), g.outerStride(), q.data(),
                                  q.outerStride(), x.data(), x.outerStride(), residual.data(),
-                                 work.data(), n, norms[0], norms[1], norms[2], norms[3]);
+                                 work.data(), n, norms[0], norms[1], norms[2]);
     });
   }
   const double numerator = norms[0];
   // Relative to the terms' own sizes (Q, X A + A^T X, X G X), not to the bound of norms
   // ||Q|| + 2 ||A|| ||X|| + ||G|| ||X||^2, which on a stiff problem is orders above them and
   // hid a relative error of 1e-3 in X (review): on the paper's SDRE 4.5e5 to 3.2e6 times.
-  double denominator = norm_q + 2.0 * norms[2] + norms[3];
-  if (denominator == 0.0)
-    denominator = norm_q + 2.0 * norm_a * norms[1] + norms[1] * norms[1] * norm_g;
-  if (denominator == 0.0) return numerator == 0.0 ? 0.0 : std::numeric_limits<double>::infinity();
+  // Zero only where Q, X A and X G X are, and then so is R(X): 0, not 0 / 0.
+  const double denominator = norm_q + 2.0 * norms[1] + norms[2];
+  if (denominator == 0.0) return 0.0;
   return numerator / denominator;
 }
 
@@ -651,8 +646,7 @@ void RiccatiSolver::finish(const PreparedCare& care, RiccatiResult& result,
                            const double* known_eigenvalues_imag, double known_residual) {
   const RiccatiProblem& p = *care.problem;
   result.residual = std::isnan(known_residual)
-                        ? care_residual(p.A, g_, p.Q, result.X, residual_, work_, care.norm_a,
-                                        care.norm_g, care.norm_q)
+                        ? care_residual(p.A, g_, p.Q, result.X, residual_, work_, care.norm_q)
                         : known_residual;
   // K = R^{-1} B^T X = L^{-T} (L^{-1} B^T) X.
   result.K.noalias() = rinv_bt_.lazyProduct(result.X);
@@ -668,7 +662,7 @@ void RiccatiSolver::finish(const PreparedCare& care, RiccatiResult& result,
   // Neither the loop's settings (no eigenvalues) nor the Hamiltonian's stable eigenvalues (stable
   // by construction, whatever X came out of them: review) show that A - G X is Hurwitz.
   if (!settings_.compute_closed_loop_eigenvalues || known_eigenvalues_real != nullptr) {
-    if (!lyapunov_certifies_closed_loop(care, result.X)) {
+    if (!lyapunov_proves_hurwitz(p.A, g_, result.X, care.norm_a, care.norm_g, certificate_)) {
       ac_ = p.A;
       ac_.noalias() -= g_.lazyProduct(result.X);
       if (!closed_loop_schur_.compute(ac_, false)) {
@@ -723,36 +717,84 @@ void RiccatiSolver::not_stabilising(RiccatiResult& result, double abscissa) cons
   result.detail = msg.str();
 }
 
-bool RiccatiSolver::lyapunov_certifies_closed_loop(const PreparedCare& care,
-                                                   const Eigen::MatrixXd& x) {
-  return lyapunov_proves_hurwitz(care.problem->A, g_, x, care.norm_a, care.norm_g, certificate_);
-}
-
 namespace {
-// Does the symmetric kN x kN matrix m (column-major, its lower triangle read) have a Cholesky
+// Does the symmetric n x n matrix m (column-major, its lower triangle read) have a Cholesky
 // factor, every pivot positive? Overwrites m. Plain loops: Eigen's LLT cost five times as many
 // instructions at n = 4 (the certificate of every SDRE sample).
 template <int kN>
-bool cholesky_succeeds(std::array<double, kN * kN>& m) {
-  for (int j = 0; j < kN; ++j) {
-    double pivot = m[j + j * kN];
-    for (int k = 0; k < j; ++k) pivot -= m[j + k * kN] * m[j + k * kN];
+bool cholesky_succeeds(double* m, int runtime_n) {
+  const int n = kN > 0 ? kN : runtime_n;
+  for (int j = 0; j < n; ++j) {
+    double pivot = m[j + j * n];
+    for (int k = 0; k < j; ++k) pivot -= m[j + k * n] * m[j + k * n];
     if (!(pivot > 0.0)) return false;  // also NaN
     const double root = std::sqrt(pivot);
-    m[j + j * kN] = root;
-    for (int i = j + 1; i < kN; ++i) {
-      double v = m[i + j * kN];
-      for (int k = 0; k < j; ++k) v -= m[i + k * kN] * m[j + k * kN];
-      m[i + j * kN] = v / root;
+    m[j + j * n] = root;
+    for (int i = j + 1; i < n; ++i) {
+      double v = m[i + j * n];
+      for (int k = 0; k < j; ++k) v -= m[i + k * n] * m[j + k * n];
+      m[i + j * n] = v / root;
     }
   }
   return true;
 }
+
+// lyapunov_proves_hurwitz, written once, with the size fixed at compile time where it is one of
+// the SDRE loop's (0: run-time size, on the workspace's buffers), as care_residual_body.
+template <int kN>
+bool lyapunov_proves_hurwitz_body(const double* a, Eigen::Index lda, const double* g,
+                                  const double* x, int runtime_n, double norm_a, double norm_g,
+                                  HurwitzCertificateWorkspace& workspace) {
+  const int n = kN > 0 ? kN : runtime_n;
+  constexpr double kEps = std::numeric_limits<double>::epsilon();
+  std::array<double, (kN > 0 ? kN * kN : 1)> local_m{}, local_ac{}, local_x_ac{};
+  if constexpr (kN == 0) {
+    workspace.m.resize(n * n);
+    workspace.ac.resize(n * n);
+    workspace.x_ac.resize(n * n);
+  }
+  double* m = kN > 0 ? local_m.data() : workspace.m.data();
+  double* ac = kN > 0 ? local_ac.data() : workspace.ac.data();
+  double* x_ac = kN > 0 ? local_x_ac.data() : workspace.x_ac.data();
+  double norm_x = 0.0;
+  for (int j = 0; j < n; ++j) {
+    double column = 0.0;
+    for (int i = 0; i < n; ++i) column += std::abs(x[i + j * n]);
+    norm_x = std::max(norm_x, column);
+  }
+  const double unit = 8.0 * double(n + 2) * kEps * norm_x;
+  for (int k = 0; k < n * n; ++k) m[k] = x[k];
+  for (int i = 0; i < n; ++i) m[i + i * n] -= unit;
+  if (!cholesky_succeeds<kN>(m, n)) return false;
+  double norm_ac = 0.0;
+  for (int j = 0; j < n; ++j) {  // Ac = A - G X
+    for (int i = 0; i < n; ++i) ac[i + j * n] = a[i + j * lda];
+    for (int k = 0; k < n; ++k) {
+      const double xkj = x[k + j * n];
+      for (int i = 0; i < n; ++i) ac[i + j * n] -= g[i + k * n] * xkj;
+    }
+    double column = 0.0;
+    for (int i = 0; i < n; ++i) column += std::abs(ac[i + j * n]);
+    norm_ac = std::max(norm_ac, column);
+  }
+  for (int j = 0; j < n; ++j) {  // X Ac
+    for (int i = 0; i < n; ++i) x_ac[i + j * n] = 0.0;
+    for (int k = 0; k < n; ++k) {
+      const double akj = ac[k + j * n];
+      for (int i = 0; i < n; ++i) x_ac[i + j * n] += x[i + k * n] * akj;
+    }
+  }
+  const double margin = unit * (norm_a + norm_g * norm_x + norm_ac);
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) m[i + j * n] = -(x_ac[i + j * n] + x_ac[j + i * n]);
+  for (int i = 0; i < n; ++i) m[i + i * n] -= margin;
+  return cholesky_succeeds<kN>(m, n);
+}
 }  // namespace
 
-bool lyapunov_proves_hurwitz(const Eigen::Ref<const Eigen::MatrixXd>& a_ref,
-                             const Eigen::MatrixXd& g_matrix, const Eigen::MatrixXd& x,
-                             double norm_a, double norm_g, HurwitzCertificateWorkspace& workspace) {
+bool lyapunov_proves_hurwitz(const Eigen::Ref<const Eigen::MatrixXd>& a, const Eigen::MatrixXd& g,
+                             const Eigen::MatrixXd& x, double norm_a, double norm_g,
+                             HurwitzCertificateWorkspace& workspace) {
   // V(z) = z^T X z with X > 0 and Ac^T X + X Ac < 0 proves Ac = A - G X Hurwitz (Lyapunov). The
   // stabilising solution with Q > 0 passes: X > 0 and, by the CARE, Ac^T X + X Ac = -(Q + X G X)
   // up to the residual. Forming Ac and X Ac errs by at most about (n + 2) eps ||X|| (||A|| +
@@ -760,66 +802,11 @@ bool lyapunov_proves_hurwitz(const Eigen::Ref<const Eigen::MatrixXd>& a_ref,
   // 8 times that keeps a pass a proof, and X is factored less 8 (n + 2) eps ||X|| I, so that a
   // Cholesky of rounding size cannot pass an X with a tiny negative eigenvalue. A fail (Q
   // singular, or not stabilising) is inconclusive.
-  const Eigen::Index n = x.rows();
-  constexpr double kEps = std::numeric_limits<double>::epsilon();
-  const auto norm_1 = [](const auto& m) { return m.cwiseAbs().colwise().sum().maxCoeff(); };
+  const int n = static_cast<int>(x.rows());
   bool holds = false;
-  detail::with_static_size<2, 3, 4>(static_cast<int>(n), [&](auto size) {
-    constexpr int kN = decltype(size)::value;
-    if constexpr (kN > 0) {  // the SDRE loop's sizes: plain loops on the stack (once a sample)
-      const double* a = a_ref.data();
-      const Eigen::Index lda = a_ref.outerStride();
-      const double* g = g_matrix.data();
-      const double* xx = x.data();
-      std::array<double, kN * kN> m{}, ac{};
-      double norm_x = 0.0;
-      for (int j = 0; j < kN; ++j) {
-        double column = 0.0;
-        for (int i = 0; i < kN; ++i) column += std::abs(xx[i + j * kN]);
-        norm_x = std::max(norm_x, column);
-      }
-      const double unit = 8.0 * double(kN + 2) * kEps * norm_x;
-      for (int k = 0; k < kN * kN; ++k) m[k] = xx[k];
-      for (int i = 0; i < kN; ++i) m[i + i * kN] -= unit;
-      if (!cholesky_succeeds<kN>(m)) return;
-      double norm_ac = 0.0;
-      for (int j = 0; j < kN; ++j) {  // Ac = A - G X
-        for (int i = 0; i < kN; ++i) ac[i + j * kN] = a[i + j * lda];
-        for (int k = 0; k < kN; ++k) {
-          const double xkj = xx[k + j * kN];
-          for (int i = 0; i < kN; ++i) ac[i + j * kN] -= g[i + k * kN] * xkj;
-        }
-        double column = 0.0;
-        for (int i = 0; i < kN; ++i) column += std::abs(ac[i + j * kN]);
-        norm_ac = std::max(norm_ac, column);
-      }
-      std::array<double, kN * kN> x_ac{};
-      for (int j = 0; j < kN; ++j) {  // X Ac
-        for (int k = 0; k < kN; ++k) {
-          const double akj = ac[k + j * kN];
-          for (int i = 0; i < kN; ++i) x_ac[i + j * kN] += xx[i + k * kN] * akj;
-        }
-      }
-      const double margin = unit * (norm_a + norm_g * norm_x + norm_ac);
-      for (int j = 0; j < kN; ++j)
-        for (int i = 0; i < kN; ++i) m[i + j * kN] = -(x_ac[i + j * kN] + x_ac[j + i * kN]);
-      for (int i = 0; i < kN; ++i) m[i + i * kN] -= margin;
-      holds = cholesky_succeeds<kN>(m);
-    } else {  // on the workspace, which keeps its storage from one call to the next
-      const double norm_x = norm_1(x);
-      const double unit = 8.0 * double(n + 2) * kEps * norm_x;
-      workspace.sum = x;
-      workspace.sum.diagonal().array() -= unit;
-      workspace.llt.compute(workspace.sum);
-      if (workspace.llt.info() != Eigen::Success) return;
-      workspace.ac = a_ref;
-      workspace.ac.noalias() -= g_matrix.lazyProduct(x);
-      workspace.product.noalias() = x.lazyProduct(workspace.ac);
-      workspace.sum = -(workspace.product + workspace.product.transpose());
-      workspace.sum.diagonal().array() -= unit * (norm_a + norm_g * norm_x + norm_1(workspace.ac));
-      workspace.llt.compute(workspace.sum);
-      holds = workspace.llt.info() == Eigen::Success;
-    }
+  detail::with_static_size<2, 3, 4>(n, [&](auto size) {
+    holds = lyapunov_proves_hurwitz_body<size()>(a.data(), a.outerStride(), g.data(), x.data(), n,
+                                                 norm_a, norm_g, workspace);
   });
   return holds;
 }

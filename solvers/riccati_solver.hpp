@@ -165,13 +165,12 @@ double care_residual(const Eigen::Ref<const Eigen::MatrixXd>& a,
                      const Eigen::Ref<const Eigen::MatrixXd>& q,
                      const Eigen::Ref<const Eigen::MatrixXd>& x, Eigen::MatrixXd& residual,
                      Eigen::MatrixXd& work);
-// The same with ||A||_1, ||G||_1 and ||Q||_1 already known (a backend's hot path; ||A|| and ||G||
-// serve only where the terms vanish: then the bound ||Q|| + 2 ||A|| ||X|| + ||G|| ||X||^2).
+// The same with ||Q||_1 already known (a backend's hot path).
 double care_residual(const Eigen::Ref<const Eigen::MatrixXd>& a,
                      const Eigen::Ref<const Eigen::MatrixXd>& g,
                      const Eigen::Ref<const Eigen::MatrixXd>& q,
                      const Eigen::Ref<const Eigen::MatrixXd>& x, Eigen::MatrixXd& residual,
-                     Eigen::MatrixXd& work, double norm_a, double norm_g, double norm_q);
+                     Eigen::MatrixXd& work, double norm_q);
 
 // What solve() hands to a backend: the validated problem and what it derived from it.
 struct PreparedCare {
@@ -191,8 +190,7 @@ struct PreparedCare {
 
 // The workspace of lyapunov_proves_hurwitz above 4 states (kept, so that it allocates once).
 struct HurwitzCertificateWorkspace {
-  Eigen::MatrixXd ac, product, sum;
-  Eigen::LLT<Eigen::MatrixXd> llt;
+  std::vector<double> m, ac, x_ac;  // n x n, column-major
 };
 
 // A proof that A - G X is Hurwitz: X > 0 and (A - G X)^T X + X (A - G X) < 0 by Cholesky, each
@@ -253,8 +251,6 @@ class RiccatiSolver {
   bool lyapunov_inequality_holds();
   // residual_ <- Ac^T P + P Ac for ac_ and p_ (work_ holds P Ac).
   void form_lyapunov_sum();
-  // lyapunov_proves_hurwitz for the problem's A and G.
-  bool lyapunov_certifies_closed_loop(const PreparedCare& care, const Eigen::MatrixXd& x);
   // result <- kNoConvergence, "the computed X is not stabilising (spectral abscissa ...)".
   void not_stabilising(RiccatiResult& result, double abscissa) const;
   // closed_loop_hints_ <- the eigenvalues in closed_loop_schur_.

@@ -332,9 +332,11 @@ TEST_CASE("the Lyapunov proof of a Hurwitz closed loop passes the stabilising X 
 
 TEST_CASE("an X whose closed loop is not Hurwitz is never reported as solved (review)") {
   // A badly scaled random problem (n = 8, m = 1, entries of A up to 2.6e6): U11 of the Schur
-  // backend is singular to within 2.4e-16 and its X leaves A - G X unstable (abscissa +2.59),
-  // while the residual is 5e-27 and the Hamiltonian's stable eigenvalues, which were taken for
-  // the closed loop's, are stable by construction.
+  // backend is singular to within 2.4e-16 and its X leaves A - G X unstable, while the residual
+  // of norm bounds was 5e-27 and the Hamiltonian's stable eigenvalues, which were taken for the
+  // closed loop's, are stable by construction. Against its terms' own sizes the residual now
+  // refuses it first (0.083); the Lyapunov proof has its own test above. This one holds the
+  // property whichever check refuses.
   std::ifstream in(
       sdre::test::source_path("tests/solvers/data/schur-unstable-closed-loop-n8.json"));
   const nlohmann::json j = nlohmann::json::parse(in);
