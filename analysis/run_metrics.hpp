@@ -8,7 +8,8 @@ namespace sdre {
 
 struct RunMetrics {
   // First sample time after which every joint error stays within the band (a fraction of the
-  // largest initial joint error); empty if the run ends outside it.
+  // largest initial joint error); empty if the run ends outside it, and (run_controller) if it
+  // stopped before its end, failed or interrupted.
   std::optional<double> settling_time_s;
   double iae = 0.0;   // ∫ Σ_j |Δq_j| dt [rad s]
   double itae = 0.0;  // ∫ t Σ_j |Δq_j| dt [rad s²]

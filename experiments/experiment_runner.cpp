@@ -247,6 +247,8 @@ ControllerRun run_controller(const ExperimentConfig& config, const ExperimentSet
   run.timing.cpu = sched_getcpu();
   if (integrator) run.integrator = integrator->statistics();
   run.metrics = compute_run_metrics(run.trajectory, s.settling_band);
+  // "Stays within the band after t" is unknown past where a failed or interrupted run stopped.
+  if (run.status != RunStatus::kComplete) run.metrics.settling_time_s.reset();
   run.solver = compute_solver_statistics(run.trajectory);
   if (csv) {
     csv->finish();

@@ -152,6 +152,36 @@ TEST_CASE("runner: a stop request ends the run as interrupted, keeping what was 
   CHECK(run.trajectory.samples.size() == 1);
 }
 
+TEST_CASE("runner: a run stopped after the arm entered the band reports no settling time",
+          "[runner]") {
+  const sdre::test::TempDir dir;
+  const auto config =
+      sdre::load_experiment_file(dir.write("e.yaml", experiment_text("bilinear", "0.5")));
+  const auto setup = sdre::make_experiment_setup(config);
+  const auto& lqr = config.controllers[1];
+  const auto whole = sdre::run_controller(config, setup, lqr);
+  REQUIRE(whole.status == sdre::RunStatus::kComplete);
+  REQUIRE(whole.metrics.settling_time_s);
+  REQUIRE(*whole.metrics.settling_time_s < 0.4);
+  // Stopped at 0.45 s, in the band since the settling time: the truncated samples alone would
+  // read as settled, but whether the arm stays there is not known.
+  std::atomic<bool> stop{false};
+  sdre::RunOptions options;
+  options.stop = &stop;
+  options.check = [&](const sdre::TrajectorySample& sample) {
+    if (sample.t >= 0.45) stop = true;
+    return std::string();
+  };
+  const auto stopped = sdre::run_controller(config, setup, lqr, options);
+  REQUIRE(stopped.status == sdre::RunStatus::kInterrupted);
+  REQUIRE(stopped.trajectory.samples.size() == 451);
+  CHECK_FALSE(stopped.metrics.settling_time_s);
+  // The rest is kept: the same samples as the whole run's first 451, and metrics over them.
+  CHECK(stopped.trajectory.samples[450].x == whole.trajectory.samples[450].x);
+  CHECK(stopped.metrics.iae > 0.0);
+  CHECK(stopped.metrics.iae < whole.metrics.iae);
+}
+
 TEST_CASE("runner: an integrator failure stops the run with the time and the reason", "[runner]") {
   const sdre::test::TempDir dir;
   const auto config =
