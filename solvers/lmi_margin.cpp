@@ -116,7 +116,10 @@ LmiMarginResult lmi_negativity_margin(const Eigen::Ref<const Eigen::MatrixXd>& d
   m.diagonal().array() += t;
   res.constraint_violation = m.cwiseAbs().maxCoeff();
   res.margin = res.solved ? s * t : nan;
-  res.feasible = res.solved && res.margin > settings.certify_tolerance * scale;
+  // D = M - t I - L L^T / s gives lambda_max(D) <= ||M||_2 - t <= ||M||_F - t: the factor proves
+  // D < 0 only where t clears what Ipopt left of its constraint. A loose or acceptable stop
+  // otherwise "certified" D = diag(1e-6, -1, -0.5) with t = 3.8e-4 (tolerance 1e-3).
+  res.feasible = res.solved && t > settings.certify_tolerance + m.norm();
   return res;
 }
 

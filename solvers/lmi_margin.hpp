@@ -25,13 +25,15 @@ struct LmiMarginSettings {
   int max_iterations = 200;  // Ipopt "max_iter"
   double tolerance = 1e-12;  // Ipopt "tol" on the normalised problem
   // feasible requires t* > certify_tolerance * ||Delta X||_F (a margin of rounding size is no
-  // certificate).
+  // certificate), beyond what the factor leaves of its constraint (LmiMarginResult::feasible).
   double certify_tolerance = 1e-10;
 };
 
 struct LmiMarginResult {
-  double margin = 0.0;     // t* (same units as Delta X); NaN when Ipopt failed
-  bool feasible = false;   // solved and margin > certify_tolerance * ||Delta X||_F: Delta X < 0
+  double margin = 0.0;  // t* (same units as Delta X); NaN when Ipopt failed
+  // Delta X < 0, proved by the factor: solved, and t* > (certify_tolerance + ||M||_F) ||Delta X||_F
+  // with M = (Delta X + t* I + L L^T) / ||Delta X||_F, Ipopt's residual of its constraint.
+  bool feasible = false;
   bool solved = false;     // Ipopt converged (solved, or solved to an acceptable level)
   std::string status;      // Ipopt's status in words
   int iterations = 0;      // Ipopt iterations

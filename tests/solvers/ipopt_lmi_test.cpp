@@ -236,6 +236,27 @@ TEST_CASE("LMI margin equals -lambda_max on random symmetric matrices of both si
   CHECK_FALSE(zero.feasible);
 }
 
+TEST_CASE("LMI margin certifies only what the factor proves, at a loose tolerance too") {
+  // Ipopt stopped at tolerance 1e-3 leaves its constraint violated by about 6e-4 and t* off by as
+  // much: t* came out positive for lambda_max = +1e-6 and +1e-4, which is no proof.
+  sdre::LmiMarginSettings loose;
+  loose.tolerance = 1e-3;
+  for (double lambda : {1e-6, 1e-4}) {
+    const MatrixXd D = Eigen::Vector3d(lambda, -1.0, -0.5).asDiagonal();
+    const sdre::LmiMarginResult r = sdre::lmi_negativity_margin(D, loose);
+    INFO("lambda_max " << lambda << ": margin " << r.margin << ", violation "
+                       << r.constraint_violation << ", " << r.status);
+    REQUIRE(r.solved);
+    CHECK_FALSE(r.feasible);
+  }
+  // A margin far above the violation is still a proof at that tolerance.
+  const MatrixXd negative = Eigen::Vector3d(-0.2, -1.0, -0.5).asDiagonal();
+  const sdre::LmiMarginResult r = sdre::lmi_negativity_margin(negative, loose);
+  REQUIRE(r.solved);
+  CHECK(r.feasible);
+  CHECK(std::abs(r.margin - 0.2) <= 5e-3);
+}
+
 TEST_CASE("LMI margin agrees with the CSDP SDP solver") {
   REQUIRE(std::system("command -v csdp > /dev/null 2>&1") == 0);  // scripts/install-deps
   for (int k = 0; k < 4; ++k) {
