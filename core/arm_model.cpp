@@ -153,6 +153,18 @@ ArmModel::ArmModel(ArmParameters parameters)
                                                               "×" + std::to_string(n) + ", got " +
                                                               shape(p.damping));
   require(p.damping.allFinite(), "damping must be finite");
+  {
+    // Viscous damping takes energy out, q'ᵀ D q' >= 0: a sign typo would quietly add energy.
+    const Eigen::MatrixXd symmetric = 0.5 * (p.damping + p.damping.transpose());
+    const double lowest =
+        Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(symmetric, Eigen::EigenvaluesOnly)
+            .eigenvalues()
+            .minCoeff();
+    std::ostringstream msg;
+    msg << "damping must not add energy (q'ᵀ D q' >= 0): its symmetric part has the eigenvalue "
+        << lowest << " N m s/rad";
+    require(lowest >= -1e-12 * symmetric.cwiseAbs().maxCoeff(), msg.str());
+  }
   const Eigen::Index m = p.tendon_jacobian.rows();
   require(p.tendon_jacobian.cols() == n, "tendon jacobian must have one column per joint (" +
                                              std::to_string(n) + "), got " +
@@ -171,6 +183,22 @@ ArmModel::ArmModel(ArmParameters parameters)
   require(p.gravity.allFinite(), "gravity must be finite");
   require(p.mass_matrix != MassMatrixForm::kNakayama2015AsPrinted || n == 2,
           "mass matrix form 'nakayama2015-as-printed' is defined for two links only");
+  if (p.mass_matrix == MassMatrixForm::kNakayama2015AsPrinted) {
+    // det M = a1 a2 - a3² cos² q2 (mass_matrix_into): positive at every q2 iff a1 a2 > a3². The
+    // printed a1 has m1 L1² where the physics has m2 L1², so a light first link can break it.
+    const auto& l = p.links;
+    const double a1 =
+        l[0].mass * (l[0].com_distance * l[0].com_distance + l[0].length * l[0].length) +
+        l[0].inertia;
+    const double a2 = l[1].mass * l[1].com_distance * l[1].com_distance + l[1].inertia;
+    const double a3 = l[1].mass * l[0].length * l[1].com_distance;
+    std::ostringstream msg;
+    msg << "mass matrix form 'nakayama2015-as-printed': M(q) is not positive definite at every "
+           "q2 (a1 a2 = "
+        << a1 * a2 << " <= a3² = " << a3 * a3
+        << "; its a1 has m1 L1² where 'planar-serial' has m2 L1²)";
+    require(a1 * a2 > a3 * a3, msg.str());
+  }
 }
 
 Eigen::MatrixXd ArmModel::mass_matrix(const Eigen::Ref<const Eigen::VectorXd>& q) const {

@@ -206,7 +206,7 @@ double NstCurve::elongation_for_tension(double tension) const {
   const double f_hi = this->tension(hi);
   if (!(tension > 0.0) || tension < this->tension(lo) || tension > f_hi) {
     std::ostringstream msg;
-    msg << "bias tension " << tension << " N is not reached inside the NST's fitted range [" << lo
+    msg << "the tension " << tension << " N is not reached inside the NST's fitted range [" << lo
         << ", " << hi << "] m (tension there: " << this->tension(lo) << " to " << f_hi
         << " N); expected a positive tension in that span";
     throw std::invalid_argument(msg.str());

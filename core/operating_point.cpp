@@ -14,6 +14,11 @@ std::string format(const Eigen::VectorXd& v) {
   out << "[" << v.transpose().format(Eigen::IOFormat(6, Eigen::DontAlignCols, ", ", ", ")) << "]";
   return out.str();
 }
+std::string format_number(double v) {
+  std::ostringstream out;
+  out << v;
+  return out.str();
+}
 }  // namespace
 
 OperatingPoint solve_operating_point(const ArmModel& arm, const OperatingPointSpec& spec) {
@@ -55,7 +60,14 @@ OperatingPoint solve_operating_point(const ArmModel& arm, const OperatingPointSp
     const Eigen::VectorXd drive = -jt * (jt.transpose() * jt).ldlt().solve(g);
     op.tension = spec.bias_tension + drive;
     for (int i = 0; i < m; ++i) {
-      op.elongation[i] = arm.nst().elongation_for_tension(op.tension[i]);
+      try {
+        op.elongation[i] = arm.nst().elongation_for_tension(op.tension[i]);
+      } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument("operating point: tendon " + std::to_string(i + 1) +
+                                    " needs bias_tension " + format_number(spec.bias_tension[i]) +
+                                    " N plus the drive tension " + format_number(drive[i]) +
+                                    " N that holds gravity at q: " + e.what());
+      }
     }
   } else {
     // Tendons of one stiffness (the usual case: every one) share its elongation, and the search

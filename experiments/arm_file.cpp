@@ -70,8 +70,9 @@ ArmFile parse_arm_file(const std::string& text, const std::string& path) {
   for (std::size_t i = 0; i < links.size(); ++i) {
     const YamlValue link = links[i];
     link.allow_only({"length", "com", "mass", "inertia"});
-    p.links.push_back({link.required("length").as_positive(), link.required("com").as_double(),
-                       link.required("mass").as_positive(), link.required("inertia").as_double()});
+    p.links.push_back({link.required("length").as_positive(), link.required("com").as_nonnegative(),
+                       link.required("mass").as_positive(),
+                       link.required("inertia").as_nonnegative()});
   }
   const auto n = static_cast<Eigen::Index>(p.links.size());
   if (const auto form = root.optional("mass_matrix")) p.mass_matrix = mass_matrix_form(*form);
@@ -129,8 +130,13 @@ ArmFile parse_arm_file(const std::string& text, const std::string& path) {
   if (const auto stiffness = op.optional("stiffness")) {
     arm.operating_point.stiffness = stiffness->as_vector_or_scalar(m);
   }
-  // The physical checks (sizes, signs, rank, monotone NST) live in the model; name the file.
-  with_file(root, [&] { return ArmModel(p).joints(); });
+  // The physical checks (sizes, rank, definiteness, monotone NST) live in the model, which names
+  // the key; the file's name in front, without a line (the root's would point elsewhere).
+  try {
+    ArmModel model(p);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(path + ": " + e.what());
+  }
   return arm;
 }
 

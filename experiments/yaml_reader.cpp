@@ -301,6 +301,12 @@ double YamlValue::as_positive() const {
   return value;
 }
 
+double YamlValue::as_nonnegative() const {
+  const double value = as_double();
+  if (!(value >= 0.0)) fail("a non-negative number");
+  return value;
+}
+
 std::int64_t YamlValue::as_whole_number(std::int64_t min, std::int64_t max) const {
   const double value = as_double();
   if (!(value >= static_cast<double>(min) && value <= static_cast<double>(max)) ||

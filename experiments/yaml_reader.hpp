@@ -48,8 +48,9 @@ class YamlValue {
   std::size_t size() const;
   YamlValue operator[](std::size_t index) const;
 
-  double as_double() const;    // a finite number
-  double as_positive() const;  // a finite number > 0
+  double as_double() const;       // a finite number
+  double as_positive() const;     // a finite number > 0
+  double as_nonnegative() const;  // a finite number >= 0
   // A whole number in [min, max] (checked before the conversion: 1e300 is an error, not UB).
   std::int64_t as_whole_number(std::int64_t min, std::int64_t max) const;
   std::string as_string() const;

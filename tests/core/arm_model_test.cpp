@@ -248,4 +248,33 @@ TEST_CASE("arm: invalid parameters name what is wrong", "[arm][errors]") {
     p.mass_matrix = MassMatrixForm::kNakayama2015AsPrinted;
     CHECK_THROWS_WITH(ArmModel(p), Catch::Contains("two links only"));
   }
+  SECTION("damping that adds energy: a negative entry, or an indefinite matrix") {
+    p.damping(1, 1) = -0.005;
+    CHECK_THROWS_WITH(ArmModel(p), Catch::Contains("damping must not add energy") &&
+                                       Catch::Contains("eigenvalue -0.005"));
+    p.damping = Eigen::Matrix3d::Constant(0.05);  // rank one, eigenvalues 0.15, 0, 0: allowed
+    CHECK_NOTHROW(ArmModel(p));
+    p.damping.diagonal().setConstant(0.005);  // symmetric part with eigenvalue -0.045
+    CHECK_THROWS_WITH(ArmModel(p), Catch::Contains("eigenvalue -0.045"));
+    p.damping.setZero();  // an undamped arm is physical
+    CHECK_NOTHROW(ArmModel(p));
+  }
+}
+
+TEST_CASE("arm: the printed form is refused where its M(q) is not positive definite",
+          "[arm][errors]") {
+  // det M = a1 a2 - a3² cos² q2: the paper's arm has a1 a2 > a3²; a first link of 10 g without
+  // inertia (a1 = m1 (L1g² + L1²)) does not, and M(0) has the eigenvalue -8.4e-5 (review).
+  ArmParameters p = sdre::test::paper_arm_file().parameters;
+  const ArmModel paper(p);
+  for (double q2 : {0.0, 1.0, M_PI}) {
+    CHECK(paper.mass_matrix(Eigen::Vector2d(0.0, q2)).ldlt().vectorD().minCoeff() > 0.0);
+  }
+  p.links[0].mass = 0.01;
+  p.links[0].inertia = 0.0;
+  p.mass_matrix = MassMatrixForm::kPlanarSerial;  // the physical form stays definite
+  const ArmModel serial(p);
+  CHECK(serial.mass_matrix(Eigen::Vector2d(0.0, 0.0)).ldlt().vectorD().minCoeff() > 0.0);
+  p.mass_matrix = MassMatrixForm::kNakayama2015AsPrinted;
+  CHECK_THROWS_WITH(ArmModel(p), Catch::Contains("M(q) is not positive definite at every q2"));
 }

@@ -129,7 +129,8 @@ TEST_CASE("bilinear model: F plus the dropped NST curvature is the mixed derivat
     const Eigen::MatrixXd expected =
         model.f()[static_cast<std::size_t>(i)].bottomRows(nj) + dropped;
     CHECK(relative_error(expected, mixed) < 1e-4);
-    CHECK(dropped.norm() > 0.1 * mixed.norm());  // the dropped term is not negligible here
+    // The dropped term is nearly all of it here: 99.6 % (Δq2) and 100 % (Δq1, whose F is zero).
+    CHECK(dropped.norm() > 0.9 * mixed.norm());
   }
 }
 

@@ -88,9 +88,17 @@ TEST_CASE("arm file: bad input names the file, line and key", "[arm-file][errors
     CHECK_THAT(load_error(with("coefficients: [0, -5.63e2,", "coefficients: [0, 5e3, -1e6,")),
                Catch::Contains("arm.yaml") && Catch::Contains("not monotone"));
   }
-  SECTION("negative mass is caught by the model, with the file named") {
+  SECTION("negative mass, and a negative com, at their line") {
     CHECK_THAT(load_error(with("mass: 0.143", "mass: -0.143")),
-               Catch::Contains("links[1].mass") && Catch::Contains("positive"));
+               Catch::Contains("arm.yaml:9:") && Catch::Contains("links[1].mass") &&
+                   Catch::Contains("positive"));
+    CHECK_THAT(load_error(with("com: 0.0182", "com: -0.0182")),
+               Catch::Contains("arm.yaml:8:") && Catch::Contains("key 'links[0].com'") &&
+                   Catch::Contains("a non-negative number"));
+  }
+  SECTION("the model's checks name the file and the key, not the first line") {
+    const std::string e = load_error(with("damping: [0.005, 0.005]", "damping: [0.005, -0.005]"));
+    CHECK_THAT(e, Catch::Contains("arm.yaml: arm: damping must not add energy"));
   }
   SECTION("missing file") {
     try {
@@ -119,4 +127,12 @@ TEST_CASE("arm file: a scalar gravity and an operating point that cannot be form
   CHECK_THROWS_WITH(sdre::solve_file_operating_point(file, arm),
                     Catch::Contains(path + ": operating point") &&
                         Catch::Contains("exactly one of 'bias_tension' and 'stiffness'"));
+  // A tension beyond the fit names the tendon and both parts of it, not only their sum (it said
+  // "bias tension -16.7 N" where the file gave 20 N, review).
+  const std::string high = dir.write("high.yaml", with("bias_tension: 5", "bias_tension: 500"));
+  const sdre::ArmFile high_file = sdre::load_arm_file(high);
+  CHECK_THROWS_WITH(
+      sdre::solve_file_operating_point(high_file, sdre::ArmModel(high_file.parameters)),
+      Catch::Contains("tendon 1 needs bias_tension 500 N plus the drive tension 0 N") &&
+          Catch::Contains("the tension 500 N is not reached"));
 }
