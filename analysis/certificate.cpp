@@ -14,6 +14,11 @@ double largest_eigenvalue(const Eigen::MatrixXd& symmetric) {
       .eigenvalues()
       .maxCoeff();
 }
+// terms: the Frobenius size of what ΔX is the sum of; x2 = |x|².
+void set_rounding(CertificatePoint& point, double terms, double x2) {
+  point.lambda_rounding = CertificatePoint::kSignTolerance * terms;
+  point.decrease_rounding = point.lambda_rounding * x2;
+}
 }  // namespace
 
 CertificateEvaluator::CertificateEvaluator(const SdlrModel& model, Eigen::MatrixXd q,
@@ -72,11 +77,13 @@ void CertificateEvaluator::finish(const Eigen::Ref<const Eigen::VectorXd>& x,
   }
   const Eigen::MatrixXd b = model_.B(x);
   const Eigen::MatrixXd xb = point.X * b;
-  point.DeltaX = point.Xdot - q_ - xb * r_inv_ * xb.transpose();  // eq. (2) with (4)
+  const Eigen::MatrixXd q_plus_xgx = q_ + xb * r_inv_ * xb.transpose();
+  point.DeltaX = point.Xdot - q_plus_xgx;  // eq. (2) with (4)
   point.DeltaX = 0.5 * (point.DeltaX + point.DeltaX.transpose());
   point.V = x.dot(point.X * x);
   point.xDx = x.dot(point.DeltaX * x);
   point.lambda_max = largest_eigenvalue(point.DeltaX);
+  set_rounding(point, point.Xdot.norm() + q_plus_xgx.norm(), x.squaredNorm());
 }
 
 CertificatePoint CertificateEvaluator::at(const Eigen::Ref<const Eigen::VectorXd>& x) {
@@ -122,10 +129,12 @@ CertificatePoint fixed_gain_certificate(const SdlrModel& model, const Eigen::Mat
   const Eigen::MatrixXd a_k = model.A(x) - model.B(x) * K;
   point.xdot = xdot != nullptr ? Eigen::VectorXd(*xdot) : Eigen::VectorXd(a_k * x);
   point.Xdot = Eigen::MatrixXd::Zero(X.rows(), X.cols());
-  point.DeltaX = X * a_k + a_k.transpose() * X;
+  const Eigen::MatrixXd x_a_k = X * a_k;
+  point.DeltaX = x_a_k + x_a_k.transpose();
   point.V = x.dot(X * x);
   point.xDx = x.dot(point.DeltaX * x);
   point.lambda_max = largest_eigenvalue(point.DeltaX);
+  set_rounding(point, 2.0 * x_a_k.norm(), x.squaredNorm());
   return point;
 }
 

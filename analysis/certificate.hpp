@@ -32,7 +32,16 @@ struct CertificatePoint {
   double V = 0.0;                                  // xᵀXx
   double xDx = 0.0;                                // xᵀΔXx: the model's V̇
   double lambda_max = 0.0;                         // λ_max(ΔX): < 0 is eq. (5)
+  // What rounding can do to λ_max and to xᵀΔXx: kSignTolerance times the size of the terms ΔX is
+  // formed from (‖Ẋ‖_F + ‖Q + XBR⁻¹BᵀX‖_F), times |x|² for xᵀΔXx. A sign within them is not
+  // decided: λ_max = −7.8e-16 was reported as "eq. 5 holds" (review).
+  static constexpr double kSignTolerance = 1e-10;
+  double lambda_rounding = 0.0;
+  double decrease_rounding = 0.0;
   bool ok() const { return status == RiccatiStatus::kSuccess && detail.empty(); }
+  bool delta_x_negative() const { return lambda_max < -lambda_rounding; }  // eq. (5), decided
+  bool delta_x_not_negative() const { return lambda_max > lambda_rounding; }
+  bool decreases() const { return xDx < -decrease_rounding; }  // V̇ < 0 under the model, decided
 };
 
 class CertificateEvaluator {

@@ -62,8 +62,8 @@ void refine_roa_along_rays(CertificateEvaluator& evaluator, RegionMap& map, int 
   double best = std::min(map.roa_violation_level, map.roa_boundary_level);
   auto violates = [&](const Eigen::VectorXd& x, double& v) {
     const CertificatePoint p = evaluator.at(x);
-    v = p.ok() ? p.V : 0.0;  // no certificate at an unsolved point: it limits at once
-    return !p.ok() || p.xDx >= 0.0;
+    v = p.ok() ? p.V : 0.0;            // no certificate at an unsolved point: it limits at once
+    return !p.ok() || !p.decreases();  // a sign within rounding limits too
   };
   for (const Eigen::VectorXd& end : ends) {
     if (end.isZero(0.0)) continue;  // the origin on the box's boundary: no direction
@@ -122,7 +122,7 @@ RegionMap evaluate_region(CertificateEvaluator& evaluator,
   map.min_closed_loop_margin = std::numeric_limits<double>::infinity();
   map.roa_violation_level = std::numeric_limits<double>::infinity();
   map.roa_boundary_level = std::numeric_limits<double>::infinity();
-  long certified = 0, decreasing = 0, nonzero = 0;
+  long certified = 0, decreasing = 0, origin_points = 0;
   for (std::size_t k = 0; k < total; ++k) {
     const Eigen::VectorXd x = map.state(k, n);
     // On the boundary of the box if any axis index is at an end.
@@ -135,6 +135,7 @@ RegionMap evaluate_region(CertificateEvaluator& evaluator,
     }
     const CertificatePoint p = evaluator.at(x);
     const bool origin = x.isZero(0.0);
+    origin_points += origin;
     if (!p.ok()) {
       ++map.unsolved;
       if (!origin) map.roa_violation_level = 0.0;  // no certificate at all there
@@ -142,7 +143,7 @@ RegionMap evaluate_region(CertificateEvaluator& evaluator,
     }
     map.lambda_max[k] = p.lambda_max;
     map.lyapunov[k] = p.V;
-    certified += p.lambda_max < 0.0;
+    certified += p.delta_x_negative();
     if (p.lambda_max > map.worst_lambda_max) {
       map.worst_lambda_max = p.lambda_max;
       map.worst_lambda_state = x;
@@ -156,18 +157,20 @@ RegionMap evaluate_region(CertificateEvaluator& evaluator,
     map.max_x_condition = std::max(map.max_x_condition, ev.maxCoeff() / ev.minCoeff());
     if (boundary) map.roa_boundary_level = std::min(map.roa_boundary_level, p.V);
     if (origin) continue;
-    ++nonzero;
     map.normalised_decrease[k] = p.xDx / p.V;
-    decreasing += p.xDx < 0.0;
-    if (p.xDx >= 0.0) map.roa_violation_level = std::min(map.roa_violation_level, p.V);
+    decreasing += p.decreases();
+    if (!p.decreases()) map.roa_violation_level = std::min(map.roa_violation_level, p.V);
     if (map.normalised_decrease[k] > map.worst_decrease) {
       map.worst_decrease = map.normalised_decrease[k];
       map.worst_decrease_state = x;
     }
   }
+  // Both of all the points they can hold at (unsolved ones count against them): the decrease's
+  // was of the solved points only, which read high where the SDRE failed (review).
   map.certified_fraction = static_cast<double>(certified) / static_cast<double>(total);
+  const long off_origin = static_cast<long>(total) - origin_points;
   map.decrease_fraction =
-      nonzero > 0 ? static_cast<double>(decreasing) / static_cast<double>(nonzero) : 0.0;
+      off_origin > 0 ? static_cast<double>(decreasing) / static_cast<double>(off_origin) : 0.0;
   map.roa_ray_level = std::numeric_limits<double>::infinity();
   const bool origin_inside = std::all_of(axes.begin(), axes.end(), [](const RegionAxisSpec& a) {
     return a.lower <= 0.0 && 0.0 <= a.upper;

@@ -30,6 +30,8 @@ struct RegionMap {
   Eigen::VectorXd worst_lambda_state;
   double worst_decrease = 0.0;  // the largest normalised decrease (> 0: V grows there)
   Eigen::VectorXd worst_decrease_state;
+  // Of the grid's points (x ≠ 0 for the decrease), unsolved ones included, where the sign is
+  // decided beyond rounding (CertificatePoint::delta_x_negative, decreases).
   double certified_fraction = 0.0;      // points with λ_max(ΔX) < 0
   double decrease_fraction = 0.0;       // points (x ≠ 0) with xᵀΔXx < 0
   long unsolved = 0;                    // points where the SDRE has no stabilising solution

@@ -696,11 +696,17 @@ def roa_row(region):
                     f"in the box at zero: a motion leaves the slice, and {{V &lt; c}} of the "
                     f"whole state space was not sampled, so this is <b>not</b> a region of "
                     f"attraction of the system.{res}", "unsure")
+        # Not green: c is the smallest violating V that the grid and the rays found, an upper
+        # bound on the certified level. On a 5⁴ box of the paper's arm a violation lay at a V 6.3
+        # times below the rays' level (review, eighteenth session).
         return ("Region of attraction",
                 f"The initial state ({x0}) is <b>inside</b> the estimate: V(x₀) = {v0:.4g} &lt; c = "
                 f"{c:.4g} ({level}). For the bilinear model with continuous feedback a motion from "
-                f"it stays in {{V &lt; c}} and V decreases — as far as the sampled points "
-                f"show.{res}", "good")
+                f"it would stay in {{V &lt; c}} with V decreasing if no point of {{V &lt; c}} had "
+                f"xᵀΔXx ≥ 0. That was checked only at the sampled points: c is the smallest V at a "
+                f"violation found, an <b>upper bound</b> on the certified level (a violation "
+                f"between the samples lowers it), so this is evidence, not a certificate.{res}",
+                "unsure")
     return ("Region of attraction",
             f"The initial state ({x0}) is <b>outside</b> the estimate {level}: V(x₀) = {v0:.4g} "
             f"≥ c = {c:.4g} ({v0 / c:.3g} times the level). The certificate says nothing about "
@@ -744,8 +750,11 @@ def trajectory_table(names, trajs, region):
            '<th class="l">path in the box</th></tr>']
     for name, tr in zip(names, trajs):
         def frac(v, strict=True):
+            # None without a finite sample (a run on fallback gains throughout), not nan %.
             ok = np.isfinite(v)
-            return np.mean(v[ok] > 0) if strict else np.mean(v[ok] >= 0) if ok.any() else None
+            if not ok.any():
+                return None
+            return float(np.mean(v[ok] > 0)) if strict else float(np.mean(v[ok] >= 0))
 
         lam = tr["lambda_max"]
         lam_max = float(np.nanmax(lam)) if np.isfinite(lam).any() else None

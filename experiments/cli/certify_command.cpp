@@ -4,7 +4,9 @@
 #include <CLI/CLI.hpp>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <charconv>
 #include <cmath>
+#include <functional>
 #include <iostream>
 #include <limits>
 #include <memory>
@@ -55,16 +57,22 @@ Eigen::VectorXd parse_state(const std::string& text, int n) {
   std::stringstream in(text);
   std::string item;
   while (std::getline(in, item, ',')) {
-    try {
-      std::size_t used = 0;
-      values.push_back(std::stod(item, &used));
-      if (item.find_first_not_of(" \t", used) != std::string::npos)
-        throw std::invalid_argument(item);
-    } catch (const std::exception&) {
+    // Decimal only (std::stod read "0x10" as 16), blanks around it allowed; a subnormal such as
+    // 1e-320 is a number (stod's out_of_range called it "not a number").
+    const std::size_t first = item.find_first_not_of(" \t");
+    const std::size_t last = item.find_last_not_of(" \t");
+    const char* begin = item.data() + (first == std::string::npos ? item.size() : first);
+    const char* end = item.data() + (last == std::string::npos ? item.size() : last + 1);
+    if (begin < end && *begin == '+') ++begin;  // from_chars takes no leading '+'
+    double value = 0.0;
+    const auto [stop, error] = std::from_chars(begin, end, value, std::chars_format::general);
+    if (begin == end || stop != end || error == std::errc::invalid_argument)
       throw std::invalid_argument("--state: '" + item + "' is not a number");
-    }
-    if (!std::isfinite(values.back()))
-      throw std::invalid_argument("--state: entries must be finite");
+    if (error == std::errc::result_out_of_range)
+      throw std::invalid_argument("--state: '" + item +
+                                  "' is outside the range of doubles (overflow or underflow)");
+    if (!std::isfinite(value)) throw std::invalid_argument("--state: entries must be finite");
+    values.push_back(value);
   }
   if (static_cast<int>(values.size()) != n) {
     throw std::invalid_argument("--state: expected " + std::to_string(n) +
@@ -106,7 +114,9 @@ void certify_state(const ExperimentConfig& config, const CertifyOptions& options
                                 {"xDx", p.xDx},
                                 {"ipopt_margin", number_or_null(margin.margin)},
                                 {"ipopt_status", margin.status},
-                                {"lmi_feasible", margin.feasible}};
+                                {"lmi_feasible", margin.feasible},
+                                {"lambda_max_rounding", p.lambda_rounding},
+                                {"xDx_rounding", p.decrease_rounding}};
     std::cout << out.dump(2) << "\n";
     return;
   }
@@ -117,11 +127,19 @@ void certify_state(const ExperimentConfig& config, const CertifyOptions& options
             << p.X.format(fmt) << "\nXdot (along the model's closed loop) =\n"
             << p.Xdot.format(fmt) << "\nDeltaX (eq. 2) =\n"
             << p.DeltaX.format(fmt) << "\n";
+  // A sign within what rounding can do is not decided (CertificatePoint::kSignTolerance).
+  std::ostringstream undecided_decrease, undecided_lambda;
+  undecided_decrease << "  (within rounding of 0, +-" << p.decrease_rounding << ": not decided)";
+  undecided_lambda << "  (within rounding of 0, +-" << p.lambda_rounding
+                   << ": eq. 5 is not decided)";
   std::cout << "V = x'Xx = " << p.V << "\nx'DeltaX x = " << p.xDx
-            << (p.xDx < 0 ? "  (V decreases)" : "  (V does not decrease)")
+            << (p.decreases()                 ? "  (V decreases)"
+                : p.xDx > p.decrease_rounding ? "  (V does not decrease)"
+                                              : undecided_decrease.str())
             << "\nlambda_max(DeltaX) = " << p.lambda_max
-            << (p.lambda_max < 0 ? "  (DeltaX < 0: eq. 5 holds)"
-                                 : "  (DeltaX is not negative definite: eq. 5 fails)")
+            << (p.delta_x_negative()       ? "  (DeltaX < 0: eq. 5 holds)"
+                : p.delta_x_not_negative() ? "  (DeltaX is not negative definite: eq. 5 fails)"
+                                           : undecided_lambda.str())
             << "\nIpopt LMI margin t* = " << margin.margin << " (" << margin.status
             << "): " << (margin.feasible ? "feasible" : "infeasible") << "\n";
 }
@@ -289,34 +307,36 @@ void certify_out(const ExperimentConfig& config, const CertifyOptions& options) 
     states.push_back(axis.state);
     grid.push_back(config.certificate.grid[a]);
   }
-  // Grids as nested lists for 2 axes, flat lists otherwise.
-  auto shaped = [&](const std::vector<double>& flat) {
-    nlohmann::json out = nlohmann::json::array();
-    if (map.axes.size() == 2) {
-      const std::size_t cols = map.axis_values[1].size();
-      for (std::size_t i = 0; i < map.axis_values[0].size(); ++i) {
-        nlohmann::json row = nlohmann::json::array();
-        for (std::size_t j = 0; j < cols; ++j) row.push_back(number_or_null(flat[i * cols + j]));
-        out.push_back(row);
-      }
-    } else {
-      for (double v : flat) out.push_back(number_or_null(v));
-    }
-    return out;
-  };
+  // Grids as nested lists, one level an axis, the last axis innermost (RegionMap::state's
+  // order). They were flat beyond 2 axes, which the report refused: a box that names every
+  // state of the paper's arm got no report (review).
+  const std::function<nlohmann::json(const std::vector<double>&, std::size_t, std::size_t)> nest =
+      [&](const std::vector<double>& flat, std::size_t axis, std::size_t offset) {
+        nlohmann::json out = nlohmann::json::array();
+        std::size_t stride = 1;
+        for (std::size_t a = axis + 1; a < map.axes.size(); ++a)
+          stride *= map.axis_values[a].size();
+        for (std::size_t i = 0; i < map.axis_values[axis].size(); ++i) {
+          const std::size_t at = offset + i * stride;
+          out.push_back(axis + 1 == map.axes.size() ? number_or_null(flat[at])
+                                                    : nest(flat, axis + 1, at));
+        }
+        return out;
+      };
+  auto shaped = [&](const std::vector<double>& flat) { return nest(flat, 0, 0); };
   std::ostringstream grid_text, resolution;
   for (std::size_t a = 0; a < map.axes.size(); ++a)
     grid_text << (a ? " × " : "") << config.certificate.grid[a];
   grid_text << " grid over the box";
-  resolution << grid_text.str() << " and " << map.roa_rays
-             << " rays from the origin to the boundary points of a finer grid ("
-             << map.roa_ray_steps
-             << " steps each, the first violation bisected); the other states at zero";
   // The level and the decay map are of the whole state space only if the box names every state;
   // a verdict about the initial state needs it in the box, on its slice.
   std::set<int> named_states;
   for (const RegionAxisSpec& axis : map.axes) named_states.insert(axis.index);
   const bool spans_state = static_cast<int>(named_states.size()) == n;
+  resolution << grid_text.str() << " and " << map.roa_rays
+             << " rays from the origin to the boundary points of a finer grid ("
+             << map.roa_ray_steps << " steps each, the first violation bisected)"
+             << (spans_state ? "" : "; the other states at zero");
   bool initial_state_in_box = true;
   for (int i = 0; i < n; ++i) {
     const auto axis = std::find_if(map.axes.begin(), map.axes.end(),
@@ -391,8 +411,12 @@ void certify_out(const ExperimentConfig& config, const CertifyOptions& options) 
         "The region results are sampled on a grid and searched locally (Ipopt multistart): a "
         "search that "
         "finds no violation supports the certificate on the box, it does not prove it.",
-        "States not named in the box are held at zero; the region-of-attraction level is estimated "
-        "on that slice."}}};
+        spans_state
+            ? "The region-of-attraction level is the smallest V at a violation found by the grid "
+              "and the rays: a violation between them lowers it, so it is an upper bound on the "
+              "certified level, not a certified one."
+            : "States not named in the box are held at zero; the region-of-attraction level is "
+              "estimated on that slice."}}};
   write_file_atomically(options.out + "/certificate.json", certificate.dump(1) + "\n");
   const ReportResult report = write_certificate_report(options.out);
   std::cout << "certificate: " << controller.name << " over the " << grid_text.str() << "\n"

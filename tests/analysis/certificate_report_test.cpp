@@ -206,10 +206,15 @@ TEST_CASE("write_certificate_report: what the region-of-attraction level says ab
     CHECK_THAT(html, Catch::Contains("This is an exact map"));  // the λ_max map still is
     CHECK_THAT(html, Catch::Contains("limited by a grid point with xᵀΔXx ≥ 0"));
   }
-  SECTION("a box of every state: inside the estimate") {
+  SECTION("a box of every state: inside the estimate, which is sampled (an upper bound)") {
     cert["region"]["spans_state"] = true;
-    CHECK_THAT(verdict(),
-               Catch::Contains("<b>inside</b> the estimate: V(x₀) = 0.634 &lt; c = 0.9"));
+    const std::string html = verdict();
+    CHECK_THAT(html, Catch::Contains("<b>inside</b> the estimate: V(x₀) = 0.634 &lt; c = 0.9") &&
+                         Catch::Contains("an <b>upper bound</b> on the certified level"));
+    // The row is not marked as a certificate (green).
+    const auto row = html.find("<b>inside</b> the estimate");
+    const auto row_start = html.rfind("<tr", row);
+    CHECK(html.substr(row_start, row - row_start).find("good") == std::string::npos);
   }
   SECTION("an initial state outside the box: nothing is said") {
     cert["region"]["spans_state"] = true;
@@ -234,6 +239,26 @@ TEST_CASE("write_certificate_report: no violation on a sliced box supports, does
              Catch::Contains("<b>a slice</b>") && Catch::Contains("dq_1 and dqdot_1 at zero"));
   CHECK_THAT(html, Catch::Contains("class=\"status bad\"") && Catch::Contains("interrupted") &&
                        Catch::Contains("stopped by SIGINT during the worst-case search"));
+}
+
+TEST_CASE("write_certificate_report: a run with no certificate at any sample reads '—', not nan",
+          "[report][certificate]") {
+  // A run on fallback gains throughout has no X(x): its lambda_max, xDx and Vdot are all null.
+  sdre::test::TempDir dir;
+  json cert = certificate("complete", 0.0, true);
+  json& lqr = cert["trajectories"]["LQR<ref>"];
+  for (const char* key : {"lambda_max", "xDx", "Vdot"}) {
+    for (auto& v : lqr[key]) v = nullptr;
+  }
+  write(dir, cert);
+  const sdre::ReportResult result = sdre::write_certificate_report(dir.path());
+  INFO(result.message);
+  REQUIRE(result.ok);
+  const std::string html = read_text(result.html_path);
+  CHECK_THAT(html, !Catch::Contains("nan %"));
+  const auto row = html.find("<tr><td class=\"l\">LQR&lt;ref&gt;</td>");
+  REQUIRE(row != std::string::npos);
+  CHECK_THAT(html.substr(row, html.find("</tr>", row) - row), Catch::Contains("<td>—</td>"));
 }
 
 TEST_CASE("write_certificate_report: a missing certificate.json is a status naming the file",

@@ -66,6 +66,22 @@ TEST_CASE("sdre certify --state --json: Theorem 2.1 at one state", "[cli][certif
       sdre::test::run_sdre("certify " + experiment(dir, "") + " --state 0,-0.5,0,0,");
   CHECK(trailing.exit_code == 2);
   CHECK_THAT(trailing.output, Catch::Contains("ends with a comma"));
+  // Decimal only: std::stod read 0x10 as 16 rad; a subnormal is a number, 1e400 is not (review).
+  const auto hex = sdre::test::run_sdre("certify " + experiment(dir, "") + " --state 0x10,0,0,0");
+  CHECK(hex.exit_code == 2);
+  CHECK_THAT(hex.output, Catch::Contains("--state: '0x10' is not a number"));
+  CHECK(
+      sdre::test::run_sdre("certify " + experiment(dir, "") + " --state 1e-320,0,0,0").exit_code ==
+      0);
+  const auto huge = sdre::test::run_sdre("certify " + experiment(dir, "") + " --state 1e400,0,0,0");
+  CHECK(huge.exit_code == 2);
+  CHECK_THAT(huge.output, Catch::Contains("outside the range of doubles"));
+  // A λ_max of rounding size (−7.8e-16 against terms of 27) decides nothing either way.
+  const auto edge = sdre::test::run_sdre("certify " + experiment(dir, "") +
+                                         " --state 0,0.3,0,0.05521790614727706");
+  REQUIRE(edge.exit_code == 0);
+  CHECK_THAT(edge.output, Catch::Contains("eq. 5 is not decided") &&
+                              !Catch::Contains("eq. 5 holds") && !Catch::Contains("eq. 5 fails"));
   const auto no_section =
       sdre::test::run_sdre("certify " + experiment(dir, "") + " --out " + dir.path("o"));
   CHECK(no_section.exit_code == 2);
@@ -94,6 +110,40 @@ TEST_CASE("sdre certify --out writes certificate.json over the box", "[cli][cert
           Approx(sdre_run["xDx"][k].get<double>()).epsilon(1e-8).margin(1e-12));
   }
   CHECK_THAT(result.output, Catch::Contains("certificate.html"));
+}
+
+TEST_CASE("sdre certify --out: a box of every state gets its report", "[cli][certify]") {
+  // Beyond two axes the maps were written flat, and the report refused them (exit 0, no html).
+  const sdre::test::TempDir dir;
+  const auto [result, j] = certify_out(
+      dir,
+      "certificate:\n  region: {dq_2_deg: [-90, 45], dqdot_2_deg_s: [-3000, 10000], dq_1_deg: "
+      "[-10, 10], dqdot_1_deg_s: [-100, 100]}\n  grid: [3, 3, 3, 2]\n  multistart: 2\n");
+  CHECK_THAT(result.output, Catch::Contains("report:  ") && !Catch::Contains("not written"));
+  const auto& lambda = j["region"]["lambda_max"];
+  REQUIRE(lambda.size() == 3);
+  REQUIRE(lambda[0].size() == 3);
+  REQUIRE(lambda[0][0].size() == 3);
+  REQUIRE(lambda[0][0][0].size() == 2);
+  CHECK(j["region"]["spans_state"] == true);
+  CHECK_THAT(j["region"]["roa_resolution"].get<std::string>(), !Catch::Contains("at zero"));
+  // The last axis innermost: [0][0][0][1] is the grid's first point with dqdot_1 at +100 deg/s
+  // (the decay map, which depends on every state; λ_max depends on dq_2 and dqdot_2 alone).
+  const auto point = sdre::test::run_sdre(
+      "certify " + dir.path("c.yaml") +
+      " --json --state -0.17453292519943295,-1.5707963267948966,1.7453292519943295,"
+      "-52.35987755982988");
+  REQUIRE(point.exit_code == 0);
+  const auto p = nlohmann::json::parse(point.output);
+  const double decay = p["xDx"].get<double>() / p["V"].get<double>();
+  CHECK(j["region"]["normalised_decrease"][0][0][0][1].get<double>() ==
+        Approx(decay).epsilon(1e-9));
+  CHECK(j["region"]["normalised_decrease"][0][0][0][0].get<double>() !=
+        Approx(decay).epsilon(1e-3));
+  std::ifstream in(dir.path("cert/certificate.html"));
+  std::stringstream html;
+  html << in.rdbuf();
+  CHECK_THAT(html.str(), Catch::Contains("an upper bound on the certified level"));
 }
 
 TEST_CASE("sdre certify --out: a box whose grid ends round outside it in the search's scaling",
