@@ -194,6 +194,8 @@ def _settling_label(controller):
         # Milliseconds for all (0.290 beside 0.291, not 0.29), the digits below them if shorter.
         return f"{controller['name']}: all joints settle at {ts:.3f} s" if ts >= 0.01 else \
             f"{controller['name']}: all joints settle at {ts:.3g} s"
+    if controller.get("status") in ("failed", "interrupted"):  # no settling time past a stop
+        return f"{controller['name']}: run {controller['status']}, settling not known"
     return f"{controller['name']}: not settled"
 
 
@@ -420,7 +422,9 @@ def metrics_table(controllers, trajs):
             v = m.get(key)
             if key == "settling_time_s" and key in m and (v is None or (
                     isinstance(v, (int, float)) and not isinstance(v, bool) and v < 0)):
-                cells.append('<td class="warn">not settled</td>')
+                stopped = c.get("status") in ("failed", "interrupted")
+                cells.append(f'<td class="warn">not known (run {esc(c["status"])})</td>'
+                             if stopped else '<td class="warn">not settled</td>')
                 continue
             if isinstance(v, (int, float)) and not isinstance(v, bool) and scale != 1.0:
                 v = v * scale

@@ -141,12 +141,19 @@ TEST_CASE("write_run_report draws every figure into a self-contained report.html
 TEST_CASE("write_run_report: a run that did not complete gets a prominent warning", "[report]") {
   sdre::test::TempDir dir;
   write_run(dir, "interrupted", "stopped by SIGINT at t = 0.4 s");
+  // The stopped controller's null settling time is not known, not "not settled".
+  std::string summary = summary_json("interrupted", "stopped by SIGINT at t = 0.4 s");
+  const std::string lqr = R"("name": "LQR<ref>", )";
+  summary.replace(summary.find(lqr), lqr.size(), lqr + R"("status": "interrupted", )");
+  dir.write("summary.json", summary);
   const sdre::ReportResult result = sdre::write_run_report(dir.path());
   INFO(result.message);
   REQUIRE(result.ok);
   const std::string html = read_text(result.html_path);
   CHECK_THAT(html, Catch::Contains("class=\"status bad\"") && Catch::Contains("interrupted") &&
                        Catch::Contains("stopped by SIGINT at t = 0.4 s"));
+  CHECK_THAT(html,
+             Catch::Contains("not known (run interrupted)") && !Catch::Contains(">not settled<"));
 }
 
 TEST_CASE("write_run_report: a missing summary.json is a status naming the file",
