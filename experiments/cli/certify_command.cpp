@@ -151,6 +151,7 @@ struct SearchOutcome {
   std::string status = "not run";
   double kkt_error = std::numeric_limits<double>::quiet_NaN();
   int starts = 0;
+  std::vector<Eigen::VectorXd> start_states;  // where the starts were, as states
 };
 
 SearchOutcome search_worst(const RegionMap& map, const std::vector<double>& grid_values, int starts,
@@ -171,9 +172,39 @@ SearchOutcome search_worst(const RegionMap& map, const std::vector<double>& grid
     }
     return x;
   };
+  // The worst grid points, each at least two cells from every one taken (in some axis): the
+  // plain worst 8 sat side by side at one corner of the paper's box, one start eight times
+  // (review). Where too few are that far apart, the nearest of the rest fill up.
+  auto cells = [&](std::size_t flat) {
+    std::vector<long> index(k);
+    for (std::size_t a = k; a-- > 0;) {
+      const std::size_t count = map.axis_values[a].size();
+      index[a] = static_cast<long>(flat % count);
+      flat /= count;
+    }
+    return index;
+  };
+  std::vector<std::size_t> chosen;
+  std::vector<std::vector<long>> chosen_cells;
+  for (std::size_t i = 0; i < order.size() && static_cast<int>(chosen.size()) < starts; ++i) {
+    const std::vector<long> c = cells(order[i]);
+    const bool apart = std::all_of(chosen_cells.begin(), chosen_cells.end(), [&](const auto& o) {
+      for (std::size_t a = 0; a < k; ++a)
+        if (std::abs(c[a] - o[a]) >= 2) return true;
+      return false;
+    });
+    if (!apart) continue;
+    chosen.push_back(order[i]);
+    chosen_cells.push_back(c);
+  }
+  for (std::size_t i = 0; i < order.size() && static_cast<int>(chosen.size()) < starts; ++i) {
+    if (std::find(chosen.begin(), chosen.end(), order[i]) == chosen.end())
+      chosen.push_back(order[i]);
+  }
   std::vector<Eigen::VectorXd> seeds;
-  for (std::size_t i = 0; i < order.size() && static_cast<int>(seeds.size()) < starts; ++i) {
-    const Eigen::VectorXd x = map.state(order[i], n);
+  for (const std::size_t flat : chosen) {
+    const Eigen::VectorXd x = map.state(flat, n);
+    outcome.start_states.push_back(x);
     Eigen::VectorXd s(static_cast<Eigen::Index>(k));
     for (std::size_t a = 0; a < k; ++a) {
       // Clamped: the division can round a grid end to 1 + 2^-52, outside the search's box.
@@ -372,8 +403,16 @@ void certify_out(const ExperimentConfig& config, const CertifyOptions& options) 
         {"worst_state", vector_to_json(worst_state)},
         {"worst_state_named", named(config, worst_state)},
         {"worst_search",
-         {{"method", "grid + Ipopt multistart (" + std::to_string(worst_lambda.starts) +
-                         " starts from the grid's worst points)"},
+         {{"method",
+           "grid + Ipopt multistart (" + std::to_string(worst_lambda.starts) +
+               " starts from the grid's worst points, two cells apart where they can be)"},
+          {"starts_named",
+           [&] {
+             nlohmann::json starts_named = nlohmann::json::array();
+             for (const Eigen::VectorXd& x : worst_lambda.start_states)
+               starts_named.push_back(named(config, x));
+             return starts_named;
+           }()},
           {"status", worst_lambda.status},
           {"kkt_error", number_or_null(worst_lambda.kkt_error)},
           {"improved_on_grid_by",

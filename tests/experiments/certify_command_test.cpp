@@ -101,6 +101,13 @@ TEST_CASE("sdre certify --out writes certificate.json over the box", "[cli][cert
   CHECK(region["worst_lambda_max"].get<double>() > 0.0);  // fails at speed
   CHECK(region["worst_state_named"].size() == 2);
   CHECK(region["certified_fraction"].get<double>() < 1.0);
+  // The worst-point search's two starts are two cells apart in some axis (22.5 deg, 1500 deg/s
+  // cells); the plain two worst points sit side by side at the box's fast corner.
+  const auto& starts = region["worst_search"]["starts_named"];
+  REQUIRE(starts.size() == 2);
+  const double d_angle = std::abs(starts[0][0].get<double>() - starts[1][0].get<double>());
+  const double d_speed = std::abs(starts[0][1].get<double>() - starts[1][1].get<double>());
+  CHECK((d_angle >= 2 * 22.5 - 1e-9 || d_speed >= 2 * 1500.0 - 1e-9));
   CHECK(j["trajectories"].contains("SDRE"));
   CHECK(j["trajectories"].contains("LQR"));
   // On the bilinear plant the plant's V̇ is the model's xᵀΔXx.
