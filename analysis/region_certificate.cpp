@@ -188,9 +188,10 @@ RegionMap evaluate_region(CertificateEvaluator& evaluator,
   else if (level == map.roa_boundary_level)
     map.roa_limited_by = "the boundary of the box";
   else if (level == map.roa_ray_level)
-    map.roa_limited_by = "a ray's first point with xᵀΔXx ≥ 0, between grid points";
+    map.roa_limited_by =
+        "a ray's first point with xᵀΔXx ≥ 0 (or within rounding of 0), between grid points";
   else
-    map.roa_limited_by = "a grid point with xᵀΔXx ≥ 0";
+    map.roa_limited_by = "a grid point with xᵀΔXx ≥ 0 (or within rounding of 0)";
   return map;
 }
 

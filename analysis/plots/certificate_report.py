@@ -227,6 +227,8 @@ def parse_region(ld, region):
     for key in ("kkt_error", "improved_on_grid_by"):
         if key in r["worst_search"]:
             ld.number(r["worst_search"][key], f"{p}worst_search.{key}", nullable=True)
+    for key in ("worst_lambda_rounding", "worst_decrease_rounding"):  # optional: the sign bands
+        r[key] = ld.number(region.get(key), p + key, nullable=True)
     r["worst_decrease"] = ld.number(region.get("worst_decrease"), p + "worst_decrease",
                                     nullable=True)
     if region.get("worst_decrease_state_named") is not None:
@@ -594,6 +596,10 @@ def verdict_rows(cert, region):
     rows = []
     labels = region["labels"]
     lam = region["worst_lambda_max"]
+    # Signs within what rounding can do decide nothing (sdre certify's kSignTolerance band; 0 for
+    # a certificate.json written without it).
+    lam_band = region.get("worst_lambda_rounding") or 0.0
+    cf_all = region["certified_fraction"]
     npts = int(np.prod(region["grid"]))
     unsolved = int(np.sum(~np.isfinite(region["lambda_max"])))
     wp = cert.get("well_posedness") or {}
@@ -605,6 +611,13 @@ def verdict_rows(cert, region):
         rows.append(("ΔX(x) < 0 (eq. 5)",
                      "No worst case was found (worst_lambda_max is null): the grid and the "
                      "search give no evidence either way.", "unsure"))
+    elif -lam_band <= lam <= lam_band or (
+            lam < 0 and cf_all is not None and round(cf_all * npts) < npts - unsolved):
+        rows.append(("ΔX(x) < 0 (eq. 5)",
+                     f"Not decided: the largest λ_max(ΔX) found, {lam:.4g} at {esc(where)}, is "
+                     f"within rounding of 0 (±{lam_band:.2g}), or ΔX &lt; 0 is not decided at "
+                     f"every grid point (it holds beyond rounding at {pct(cf_all)} of them). "
+                     f"Sampled/searched, not verified.", "unsure"))
     elif lam < 0 and unsolved == 0:
         rows.append(("ΔX(x) < 0 (eq. 5)",
                      f"No violation of ΔX &lt; 0 found on the grid and by the search in the box — "
@@ -621,19 +634,26 @@ def verdict_rows(cert, region):
         rows.append(("ΔX(x) < 0 (eq. 5)",
                      f"ΔX &lt; 0 fails at {esc(where)}: λ_max(ΔX) = {lam:.4g} ≥ 0 there, so "
                      f"the theorem does not apply there, and it does not certify this box. "
-                     f"ΔX &lt; 0 holds at {pct(cf)} of the {npts} grid points (the part of the "
-                     f"λ_max map without hatching).", "fail"))
+                     f"ΔX &lt; 0 holds beyond rounding at {pct(cf)} of the {npts} grid points "
+                     f"(the λ_max map hatches λ_max ≥ 0).", "fail"))
     if unsolved:
         rows.append(("SDRE solvable",
                      f"The SDRE has no solution at {unsolved} of the {npts} grid points: "
                      f"X(x) &gt; 0, a hypothesis of Theorem 2.1, is not established there and "
                      f"the certificate cannot cover them.", "fail"))
     wd, df = region.get("worst_decrease"), region["decrease_fraction"]
+    wd_band = region.get("worst_decrease_rounding") or 0.0
     wd_where = region.get("worst_decrease_state_named")
     wd_at = f" at {esc(fmt_state(labels, wd_where))}" if wd_where is not None else ""
     if wd is None:
         rows.append(("V̇ = xᵀΔXx < 0", f"Not evaluated (worst_decrease missing); xᵀΔXx &lt; 0 at "
                                        f"{pct(df)} of the grid points.", "unsure"))
+    elif -wd_band <= wd <= wd_band or (wd < 0 and unsolved == 0 and df is not None and df < 1.0):
+        rows.append(("V̇ = xᵀΔXx < 0",
+                     f"Not decided: the largest relative rate found, {wd:.3g} /s{wd_at}, is "
+                     f"within rounding of 0 (±{wd_band:.2g} /s), or xᵀΔXx &lt; 0 is not decided "
+                     f"at every grid point (it holds beyond rounding at {pct(df)} of them).",
+                     "unsure"))
     elif wd < 0:
         rows.append(("V̇ = xᵀΔXx < 0",
                      f"xᵀΔXx &lt; 0 at every sampled point of the box (x ≠ 0): under the bilinear "

@@ -63,7 +63,8 @@ Eigen::VectorXd parse_state(const std::string& text, int n) {
     const std::size_t last = item.find_last_not_of(" \t");
     const char* begin = item.data() + (first == std::string::npos ? item.size() : first);
     const char* end = item.data() + (last == std::string::npos ? item.size() : last + 1);
-    if (begin < end && *begin == '+') ++begin;  // from_chars takes no leading '+'
+    if (begin < end && *begin == '+' && end - begin > 1 && begin[1] != '-')
+      ++begin;  // from_chars takes no leading '+' ("+-0.1" stays refused)
     double value = 0.0;
     const auto [stop, error] = std::from_chars(begin, end, value, std::chars_format::general);
     if (begin == end || stop != end || error == std::errc::invalid_argument)
@@ -320,6 +321,16 @@ void certify_out(const ExperimentConfig& config, const CertifyOptions& options) 
   const bool search_improved = worst_lambda.value > map.worst_lambda_max;
   const double worst_value = search_improved ? worst_lambda.value : map.worst_lambda_max;
   const Eigen::VectorXd worst_state = search_improved ? worst_lambda.state : map.worst_lambda_state;
+  // What rounding can do at the worst points (CertificatePoint::kSignTolerance): the report's
+  // verdicts decide signs with it, as the fractions do.
+  auto rounding_at = [&](const Eigen::VectorXd& x, bool relative_decrease) {
+    if (x.size() == 0) return std::numeric_limits<double>::quiet_NaN();
+    const CertificatePoint p = evaluator.at(x);
+    if (!p.ok()) return std::numeric_limits<double>::quiet_NaN();
+    return relative_decrease ? (p.V > 0.0 ? p.decrease_rounding / p.V : 0.0) : p.lambda_rounding;
+  };
+  const double worst_lambda_rounding = rounding_at(worst_state, false);
+  const double worst_decrease_rounding = rounding_at(map.worst_decrease_state, true);
 
   // The initial state of the experiment, its V and whether it lies inside the estimated level.
   Eigen::VectorXd x0(n);
@@ -400,6 +411,7 @@ void certify_out(const ExperimentConfig& config, const CertifyOptions& options) 
         {"exact", exactness.exact},
         {"exact_reason", exactness.reason},
         {"worst_lambda_max", worst_value},
+        {"worst_lambda_rounding", number_or_null(worst_lambda_rounding)},
         {"worst_state", vector_to_json(worst_state)},
         {"worst_state_named", named(config, worst_state)},
         {"worst_search",
@@ -418,6 +430,7 @@ void certify_out(const ExperimentConfig& config, const CertifyOptions& options) 
           {"improved_on_grid_by",
            search_improved ? worst_lambda.value - map.worst_lambda_max : 0.0}}},
         {"worst_decrease", number_or_null(map.worst_decrease)},
+        {"worst_decrease_rounding", number_or_null(worst_decrease_rounding)},
         {"worst_decrease_state_named", map.worst_decrease_state.size()
                                            ? named(config, map.worst_decrease_state)
                                            : nlohmann::json(nullptr)},

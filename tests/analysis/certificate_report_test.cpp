@@ -241,6 +241,26 @@ TEST_CASE("write_certificate_report: no violation on a sliced box supports, does
                        Catch::Contains("stopped by SIGINT during the worst-case search"));
 }
 
+TEST_CASE("write_certificate_report: a worst λ_max within rounding of 0 decides nothing",
+          "[report][certificate]") {
+  // −7.8e-16 against a band of 2.7e-12 read "No violation of ΔX < 0 found", in green (review).
+  sdre::test::TempDir dir;
+  json cert = certificate("complete", 9.0, true);  // ΔX < 0 on the whole box
+  cert["region"]["worst_lambda_max"] = -7.8e-16;
+  cert["region"]["worst_lambda_rounding"] = 2.7e-12;
+  write(dir, cert);
+  const sdre::ReportResult result = sdre::write_certificate_report(dir.path());
+  INFO(result.message);
+  REQUIRE(result.ok);
+  const std::string html = read_text(result.html_path);
+  CHECK_THAT(html, Catch::Contains("Not decided: the largest λ_max(ΔX) found, -7.8e-16") &&
+                       !Catch::Contains("No violation of ΔX"));
+  cert["region"]["worst_lambda_max"] = -1e-3;  // beyond the band: the green verdict again
+  write(dir, cert);
+  REQUIRE(sdre::write_certificate_report(dir.path()).ok);
+  CHECK_THAT(read_text(result.html_path), Catch::Contains("No violation of ΔX"));
+}
+
 TEST_CASE("write_certificate_report: a run with no certificate at any sample reads '—', not nan",
           "[report][certificate]") {
   // A run on fallback gains throughout has no X(x): its lambda_max, xDx and Vdot are all null.

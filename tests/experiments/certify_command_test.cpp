@@ -70,6 +70,10 @@ TEST_CASE("sdre certify --state --json: Theorem 2.1 at one state", "[cli][certif
   const auto hex = sdre::test::run_sdre("certify " + experiment(dir, "") + " --state 0x10,0,0,0");
   CHECK(hex.exit_code == 2);
   CHECK_THAT(hex.output, Catch::Contains("--state: '0x10' is not a number"));
+  const auto signs =
+      sdre::test::run_sdre("certify " + experiment(dir, "") + " --state +-0.1,0,0,0");
+  CHECK(signs.exit_code == 2);
+  CHECK_THAT(signs.output, Catch::Contains("--state: '+-0.1' is not a number"));
   CHECK(
       sdre::test::run_sdre("certify " + experiment(dir, "") + " --state 1e-320,0,0,0").exit_code ==
       0);
