@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "tests/support/temp_files.hpp"
+#include "tests/support/test_arms.hpp"
 
 namespace {
 
@@ -154,6 +155,25 @@ TEST_CASE("write_run_report: a run that did not complete gets a prominent warnin
                        Catch::Contains("stopped by SIGINT at t = 0.4 s"));
   CHECK_THAT(html,
              Catch::Contains("not known (run interrupted)") && !Catch::Contains(">not settled<"));
+}
+
+TEST_CASE("run report: the joint-error legend of a stopped controller says its settling is unknown",
+          "[report]") {
+  // The legend is drawn into the figures: its words are checked at their source.
+  const std::string script =
+      "import sys; sys.path.insert(0, '" + sdre::test::source_path("analysis/plots") +
+      "'); import run_report as r; "
+      "print(r._settling_label({'name': 'A', 'status': 'interrupted', 'metrics': "
+      "{'settling_time_s': None}})); "
+      "print(r._settling_label({'name': 'B', 'status': 'complete', 'metrics': "
+      "{'settling_time_s': None}})); "
+      "print(r._settling_label({'name': 'C', 'metrics': {'settling_time_s': 0.29}}))";
+  const auto result = sdre::test::run_program(SDRE_SYSTEM_PYTHON, "-c \"" + script + "\"");
+  INFO(result.output);
+  REQUIRE(result.exit_code == 0);
+  CHECK(
+      result.output ==
+      "A: run interrupted, settling not known\nB: not settled\nC: all joints settle at 0.290 s\n");
 }
 
 TEST_CASE("write_run_report: a missing summary.json is a status naming the file",
