@@ -605,6 +605,29 @@ void RiccatiSolver::form_lyapunov_sum() {
   residual_ = work_ + work_.transpose();
 }
 
+namespace {
+// Does the symmetric n x n matrix m (column-major, its lower triangle read) have a Cholesky
+// factor, every pivot positive? Overwrites m. Plain loops: Eigen's LLT cost five times as many
+// instructions at n = 4 (the warm-start test and the certificate of every SDRE sample).
+template <int kN>
+bool cholesky_succeeds(double* m, int runtime_n) {
+  const int n = kN > 0 ? kN : runtime_n;
+  for (int j = 0; j < n; ++j) {
+    double pivot = m[j + j * n];
+    for (int k = 0; k < j; ++k) pivot -= m[j + k * n] * m[j + k * n];
+    if (!(pivot > 0.0)) return false;  // also NaN
+    const double root = std::sqrt(pivot);
+    m[j + j * n] = root;
+    for (int i = j + 1; i < n; ++i) {
+      double v = m[i + j * n];
+      for (int k = 0; k < j; ++k) v -= m[i + k * n] * m[j + k * n];
+      m[i + j * n] = v / root;
+    }
+  }
+  return true;
+}
+}  // namespace
+
 bool RiccatiSolver::lyapunov_inequality_holds() {
   const Eigen::Index n = ac_.rows();
   // Forming P Ac and the sum errs by at most about 2 (n + 2) eps ||P|| ||Ac|| in norm, and
@@ -622,13 +645,12 @@ bool RiccatiSolver::lyapunov_inequality_holds() {
       const Fixed p_ac = p.lazyProduct(ac);
       Fixed minus_sum = -(p_ac + p_ac.transpose());
       minus_sum.diagonal().array() -= margin;
-      holds = Eigen::LLT<Fixed>(minus_sum).info() == Eigen::Success;
+      holds = cholesky_succeeds<kN>(minus_sum.data(), kN);
     } else {
       form_lyapunov_sum();
       residual_ = -residual_;
       residual_.diagonal().array() -= margin;
-      inequality_llt_.compute(residual_);
-      holds = inequality_llt_.info() == Eigen::Success;
+      holds = cholesky_succeeds<0>(residual_.data(), static_cast<int>(n));
     }
   });
   return holds;
@@ -718,27 +740,6 @@ void RiccatiSolver::not_stabilising(RiccatiResult& result, double abscissa) cons
 }
 
 namespace {
-// Does the symmetric n x n matrix m (column-major, its lower triangle read) have a Cholesky
-// factor, every pivot positive? Overwrites m. Plain loops: Eigen's LLT cost five times as many
-// instructions at n = 4 (the certificate of every SDRE sample).
-template <int kN>
-bool cholesky_succeeds(double* m, int runtime_n) {
-  const int n = kN > 0 ? kN : runtime_n;
-  for (int j = 0; j < n; ++j) {
-    double pivot = m[j + j * n];
-    for (int k = 0; k < j; ++k) pivot -= m[j + k * n] * m[j + k * n];
-    if (!(pivot > 0.0)) return false;  // also NaN
-    const double root = std::sqrt(pivot);
-    m[j + j * n] = root;
-    for (int i = j + 1; i < n; ++i) {
-      double v = m[i + j * n];
-      for (int k = 0; k < j; ++k) v -= m[i + k * n] * m[j + k * n];
-      m[i + j * n] = v / root;
-    }
-  }
-  return true;
-}
-
 // lyapunov_proves_hurwitz, written once, with the size fixed at compile time where it is one of
 // the SDRE loop's (0: run-time size, on the workspace's buffers), as care_residual_body.
 template <int kN>

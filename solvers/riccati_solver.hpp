@@ -267,7 +267,6 @@ class RiccatiSolver {
   // of p_'s size (settings.max_reused_chord_rate).
   bool operator_reusable_ = false, operator_reused_ = false;
   double last_chord_rate_ = std::numeric_limits<double>::infinity();
-  Eigen::LLT<Eigen::MatrixXd> inequality_llt_;
   Eigen::LLT<Eigen::MatrixXd> r_llt_;
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> q_eigen_;  // Q's eigenvalues: is it PSD?
   // Cache of the last validated inputs (settings.cache_validation).
