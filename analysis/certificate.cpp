@@ -14,10 +14,14 @@ double largest_eigenvalue(const Eigen::MatrixXd& symmetric) {
       .eigenvalues()
       .maxCoeff();
 }
-// terms: the Frobenius size of what ΔX is the sum of; x2 = |x|².
-void set_rounding(CertificatePoint& point, double terms, double x2) {
+// V, xᵀΔXx, λ_max(ΔX) and their rounding bands from point.X and point.DeltaX at x; terms: the
+// Frobenius size of what ΔX is the sum of.
+void complete(CertificatePoint& point, const Eigen::Ref<const Eigen::VectorXd>& x, double terms) {
+  point.V = x.dot(point.X * x);
+  point.xDx = x.dot(point.DeltaX * x);
+  point.lambda_max = largest_eigenvalue(point.DeltaX);
   point.lambda_rounding = CertificatePoint::kSignTolerance * terms;
-  point.decrease_rounding = point.lambda_rounding * x2;
+  point.decrease_rounding = point.lambda_rounding * x.squaredNorm();
 }
 }  // namespace
 
@@ -80,10 +84,7 @@ void CertificateEvaluator::finish(const Eigen::Ref<const Eigen::VectorXd>& x,
   const Eigen::MatrixXd q_plus_xgx = q_ + xb * r_inv_ * xb.transpose();
   point.DeltaX = point.Xdot - q_plus_xgx;  // eq. (2) with (4)
   point.DeltaX = 0.5 * (point.DeltaX + point.DeltaX.transpose());
-  point.V = x.dot(point.X * x);
-  point.xDx = x.dot(point.DeltaX * x);
-  point.lambda_max = largest_eigenvalue(point.DeltaX);
-  set_rounding(point, point.Xdot.norm() + q_plus_xgx.norm(), x.squaredNorm());
+  complete(point, x, point.Xdot.norm() + q_plus_xgx.norm());
 }
 
 CertificatePoint CertificateEvaluator::at(const Eigen::Ref<const Eigen::VectorXd>& x) {
@@ -131,10 +132,7 @@ CertificatePoint fixed_gain_certificate(const SdlrModel& model, const Eigen::Mat
   point.Xdot = Eigen::MatrixXd::Zero(X.rows(), X.cols());
   const Eigen::MatrixXd x_a_k = X * a_k;
   point.DeltaX = x_a_k + x_a_k.transpose();
-  point.V = x.dot(X * x);
-  point.xDx = x.dot(point.DeltaX * x);
-  point.lambda_max = largest_eigenvalue(point.DeltaX);
-  set_rounding(point, 2.0 * x_a_k.norm(), x.squaredNorm());
+  complete(point, x, 2.0 * x_a_k.norm());
   return point;
 }
 

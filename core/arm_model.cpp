@@ -48,17 +48,25 @@ void com_jacobian(const std::vector<LinkParameters>& links, const Eigen::VectorX
   }
 }
 
+// The printed form's M = [a1 + a2 + 2 a3 cos q2, a2 + a3 cos q2; a2 + a3 cos q2, a2], its a1 as
+// printed (m1 L1g² + m1 L1² + I1, NOTES point 2).
+struct PrintedCoefficients {
+  double a1, a2, a3;
+};
+PrintedCoefficients printed_coefficients(const std::vector<LinkParameters>& links) {
+  return {links[0].mass * links[0].com_distance * links[0].com_distance +
+              links[0].mass * links[0].length * links[0].length + links[0].inertia,
+          links[1].mass * links[1].com_distance * links[1].com_distance + links[1].inertia,
+          links[1].mass * links[0].length * links[1].com_distance};
+}
+
 // M(q) into `m`.
 void mass_matrix_into(const ArmParameters& p, const Eigen::Ref<const Eigen::VectorXd>& q,
                       ArmDynamicsWorkspace& w, Eigen::MatrixXd& m) {
   const auto& links = p.links;
   const int n = static_cast<int>(links.size());
   if (p.mass_matrix == MassMatrixForm::kNakayama2015AsPrinted) {
-    const double a1 = links[0].mass * links[0].com_distance * links[0].com_distance +
-                      links[0].mass * links[0].length * links[0].length + links[0].inertia;
-    const double a2 =
-        links[1].mass * links[1].com_distance * links[1].com_distance + links[1].inertia;
-    const double a3 = links[1].mass * links[0].length * links[1].com_distance;
+    const auto [a1, a2, a3] = printed_coefficients(links);
     const double c = std::cos(q[1]);
     m.resize(2, 2);
     m << a1 + a2 + 2 * a3 * c, a2 + a3 * c, a2 + a3 * c, a2;
@@ -82,7 +90,7 @@ void mass_matrix_derivatives_into(const ArmParameters& p,
   dm.resize(static_cast<std::size_t>(n));
   for (Eigen::MatrixXd& d : dm) d.setZero(n, n);
   if (p.mass_matrix == MassMatrixForm::kNakayama2015AsPrinted) {
-    const double a3 = links[1].mass * links[0].length * links[1].com_distance;
+    const double a3 = printed_coefficients(links).a3;
     const double s = std::sin(q[1]);
     dm[1] << -2 * a3 * s, -a3 * s, -a3 * s, 0.0;
     return;
@@ -186,12 +194,7 @@ ArmModel::ArmModel(ArmParameters parameters)
   if (p.mass_matrix == MassMatrixForm::kNakayama2015AsPrinted) {
     // det M = a1 a2 - a3² cos² q2 (mass_matrix_into): positive at every q2 iff a1 a2 > a3². The
     // printed a1 has m1 L1² where the physics has m2 L1², so a light first link can break it.
-    const auto& l = p.links;
-    const double a1 =
-        l[0].mass * (l[0].com_distance * l[0].com_distance + l[0].length * l[0].length) +
-        l[0].inertia;
-    const double a2 = l[1].mass * l[1].com_distance * l[1].com_distance + l[1].inertia;
-    const double a3 = l[1].mass * l[0].length * l[1].com_distance;
+    const auto [a1, a2, a3] = printed_coefficients(p.links);
     std::ostringstream msg;
     msg << "mass matrix form 'nakayama2015-as-printed': M(q) is not positive definite at every "
            "q2 (a1 a2 = "

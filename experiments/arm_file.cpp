@@ -32,24 +32,21 @@ Eigen::VectorXd angles(const YamlValue& map, const std::string& key, Eigen::Inde
   return deg ? Eigen::VectorXd(out * (std::numbers::pi / 180.0)) : out;
 }
 
-// Re-throws a model validation error with the file's name in front.
+// Re-throws a model validation error with `where` (the file, and a line where one is known) in
+// front.
 template <class Build>
-auto with_file(const YamlValue& where, Build build) {
+auto with_file(const std::string& where, Build build) {
   try {
     return build();
   } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(where.where() + ": " + e.what());
+    throw std::invalid_argument(where + ": " + e.what());
   }
 }
 
 }  // namespace
 
 OperatingPoint solve_file_operating_point(const ArmFile& file, const ArmModel& arm) {
-  try {
-    return solve_operating_point(arm, file.operating_point);
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(file.path + ": " + e.what());
-  }
+  return with_file(file.path, [&] { return solve_operating_point(arm, file.operating_point); });
 }
 
 ArmFile load_arm_file(const std::string& path) {
@@ -116,8 +113,8 @@ ArmFile parse_arm_file(const std::string& text, const std::string& path) {
   p.nst.fit_min = bounds[0];
   p.nst.fit_max = bounds[1];
   if (const auto policy = nst.optional("out_of_range")) {
-    p.nst.policy =
-        with_file(*policy, [&] { return out_of_range_policy_from_string(policy->as_string()); });
+    p.nst.policy = with_file(policy->where(),
+                             [&] { return out_of_range_policy_from_string(policy->as_string()); });
   }
 
   const YamlValue op = root.required("operating_point");
@@ -132,11 +129,7 @@ ArmFile parse_arm_file(const std::string& text, const std::string& path) {
   }
   // The physical checks (sizes, rank, definiteness, monotone NST) live in the model, which names
   // the key; the file's name in front, without a line (the root's would point elsewhere).
-  try {
-    ArmModel model(p);
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(path + ": " + e.what());
-  }
+  with_file(path, [&] { return ArmModel(p).joints(); });
   return arm;
 }
 
